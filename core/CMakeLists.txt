@@ -1,0 +1,22 @@
+# Pure, DDS-free libraries: the paper's method and the simulated world.
+# One target per module; each links only what it uses.
+function(swarm_core_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  add_library(swarm::${name} ALIAS ${name})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen ${ARG_DEPS} PRIVATE swarm::warnings)
+endfunction()
+
+swarm_core_library(potential_field SOURCES potential_field.cpp)
+swarm_core_library(nested_saturation SOURCES nested_saturation.cpp)
+swarm_core_library(altitude_yaw SOURCES altitude_yaw.cpp)
+swarm_core_library(quadrotor_dynamics SOURCES quadrotor_dynamics.cpp)
+swarm_core_library(formation SOURCES formation.cpp formation_shapes.cpp DEPS potential_field)
+swarm_core_library(formation_controller SOURCES formation_controller.cpp
+  DEPS potential_field nested_saturation altitude_yaw quadrotor_dynamics formation)
+swarm_core_library(world SOURCES world.cpp DEPS formation_controller)
+swarm_core_library(formation_metrics SOURCES formation_metrics.cpp DEPS formation)
+swarm_core_library(scenario SOURCES scenario.cpp mission.cpp DEPS formation world yaml-cpp)
+swarm_core_library(agent_cycle SOURCES agent_cycle.cpp DEPS formation_controller world)
+swarm_core_library(inprocess_run SOURCES inprocess_run.cpp DEPS agent_cycle scenario formation_metrics world)

@@ -1,0 +1,30 @@
+#pragma once
+// What one agent computes per cycle, from what it has received. Shared by the
+// DDS agent process and the in-process runner so both fly the same law.
+#include <optional>
+#include <vector>
+
+#include "core/formation_controller.hpp"
+#include "core/world.hpp"
+
+namespace swarm {
+
+struct VehicleSnapshot {
+  VehicleId id = 0;
+  QuadState state;
+  VehicleMode mode = VehicleMode::kWaiting;
+};
+
+struct AgentCycleResult {
+  QuadInput command;
+  ForceBreakdown forces;
+  std::uint32_t neighbours_lost = 0;  // constrained neighbours in failsafe, only avoided
+  bool self_found = false;            // false: no state for this vehicle; command is zero
+};
+
+// `vehicles` holds every vehicle of the latest swarm state, `self` among them.
+AgentCycleResult agent_cycle(VehicleId self, const std::vector<VehicleSnapshot>& vehicles,
+                             const LocalFormation& formation, const std::optional<Vec2>& goal,
+                             const std::vector<Obstacle>& obstacles, const ControllerConfig& config);
+
+}  // namespace swarm

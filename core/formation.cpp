@@ -1,0 +1,97 @@
+#include "core/formation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace swarm {
+
+Formation formation_from_matrix(const std::vector<VehicleId>& members, VehicleId leader,
+                                const Eigen::MatrixXd& desired) {
+  Formation f;
+  f.members = members;
+  f.leader = leader;
+  for (std::size_t a = 0; a < members.size(); ++a)
+    for (std::size_t b = a + 1; b < members.size(); ++b)
+      f.edges.push_back({members[a], members[b], desired(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b))});
+  return f;
+}
+
+std::optional<double> desired_distance(const Formation& f, VehicleId a, VehicleId b) {
+  for (const auto& e : f.edges)
+    if ((e.id_i == a && e.id_j == b) || (e.id_i == b && e.id_j == a)) return e.distance;
+  return std::nullopt;
+}
+
+LocalFormation local_formation(const Formation& f, VehicleId self) {
+  LocalFormation local;
+  local.self = self;
+  local.gains = f.gains;
+  local.collision_avoidance_distance = f.collision_avoidance_distance;
+  local.is_member = std::find(f.members.begin(), f.members.end(), self) != f.members.end();
+  if (!local.is_member) return local;
+  local.is_leader = (self == f.leader);
+  for (const auto& e : f.edges) {
+    if (e.id_i == self) local.constrained.emplace_back(e.id_j, e.distance);
+    if (e.id_j == self) local.constrained.emplace_back(e.id_i, e.distance);
+  }
+  std::sort(local.constrained.begin(), local.constrained.end());
+  if (local.is_leader) {
+    local.goal_distance = 0.0;  // L_1gd = 0 (note after eq. 21)
+  } else {
+    for (const auto& [id, distance] : local.constrained)
+      if (id == f.leader) local.goal_distance = distance;  // L_igd = L_i1d
+  }
+  return local;
+}
+
+std::vector<std::string> validate_formation(const Formation& f, const std::vector<VehicleId>& known) {
+  std::vector<std::string> problems;
+  auto say = [&problems](const std::string& s) { problems.push_back(s); };
+  if (f.members.empty()) say("formation has no members");
+  std::set<VehicleId> members;
+  for (VehicleId id : f.members) {
+    if (id == 0) say("formation member id 0 is not a vehicle id (ids start at 1)");
+    if (!members.insert(id).second) say("formation lists vehicle " + std::to_string(id) + " twice");
+    if (!known.empty() && std::find(known.begin(), known.end(), id) == known.end())
+      say("formation names unknown vehicle " + std::to_string(id));
+  }
+  if (f.leader == 0) say("formation has no leader");
+  else if (!members.count(f.leader)) say("formation leader " + std::to_string(f.leader) + " is not a member");
+  if (!(std::isfinite(f.gains.k) && f.gains.k > 0)) say("formation gain k must be a positive number");
+  if (!(std::isfinite(f.gains.b) && f.gains.b > 0)) say("formation gain b must be a positive number");
+  if (!(std::isfinite(f.collision_avoidance_distance) && f.collision_avoidance_distance >= 0))
+    say("collision_avoidance_distance must be a finite number >= 0");
+  std::map<std::pair<VehicleId, VehicleId>, double> pairs;
+  for (const auto& e : f.edges) {
+    const std::string name = "distance " + std::to_string(e.id_i) + "-" + std::to_string(e.id_j);
+    if (e.id_i == e.id_j) { say(name + " pairs a vehicle with itself"); continue; }
+    if (!members.count(e.id_i) || !members.count(e.id_j)) say(name + " names a vehicle that is not a member");
+    if (!std::isfinite(e.distance)) say(name + " is not a finite number");
+    else if (e.distance <= 0) say(name + " must be > 0 (got " + std::to_string(e.distance) + ")");
+    const auto key = std::minmax(e.id_i, e.id_j);
+    if (!pairs.emplace(key, e.distance).second) say(name + " is given twice");
+  }
+  // Triangle inequality on every fully constrained triangle.
+  for (const auto& [ab, d_ab] : pairs) {
+    for (const auto& [ac, d_ac] : pairs) {
+      if (ac.first != ab.first || ac.second <= ab.second) continue;
+      const auto bc = std::minmax(ab.second, ac.second);
+      const auto it = pairs.find(bc);
+      if (it == pairs.end()) continue;
+      const double d_bc = it->second;
+      const double longest = std::max({d_ab, d_ac, d_bc});
+      if (longest > d_ab + d_ac + d_bc - longest + 1e-9) {
+        std::ostringstream s;
+        s << "distances between " << ab.first << ", " << ab.second << " and " << ac.second
+          << " violate the triangle inequality (" << d_ab << ", " << d_ac << ", " << d_bc << ")";
+        say(s.str());
+      }
+    }
+  }
+  return problems;
+}
+
+}  // namespace swarm

@@ -1,0 +1,51 @@
+#include "core/formation_controller.hpp"
+
+#include <algorithm>
+
+namespace swarm {
+
+ForceBreakdown total_force(const Vec2& self, const std::vector<Neighbour>& neighbours, const LocalFormation& local,
+                           const std::optional<Vec2>& goal, const std::vector<Obstacle>& obstacles,
+                           const ObstacleGains& obstacle_gains) {
+  ForceBreakdown out;
+  for (const Neighbour& n : neighbours) {
+    if (n.id == local.self) continue;
+    const auto edge = std::lower_bound(local.constrained.begin(), local.constrained.end(), n.id,
+                                       [](const auto& e, VehicleId id) { return e.first < id; });
+    const bool constrained = edge != local.constrained.end() && edge->first == n.id;
+    if (constrained && n.cooperative) {
+      out.formation += pair_force(self, n.position, edge->second, local.gains);  // eq. (19)
+      out.errors.push_back({n.id, edge->second - (n.position - self).norm()});   // eq. (16)
+    } else {
+      out.avoidance += avoidance_force(self, n.position, local.collision_avoidance_distance, local.gains);
+    }
+  }
+  if (goal && local.goal_distance) out.goal = goal_force(self, *goal, *local.goal_distance, local.gains);  // (20)-(22)
+  for (const Obstacle& o : obstacles) out.obstacle += obstacle_force(self, o, obstacle_gains);  // (25)
+  out.total = out.formation + out.avoidance + out.goal + out.obstacle;                      // (26)
+  return out;
+}
+
+QuadInput position_control(const QuadState& s, const Vec2& force, const ControllerConfig& c) {
+  const double g = c.vehicle.gravity;
+  QuadInput in;
+  in.thrust = altitude_thrust(c.altitude_setpoint, s.position.z(), s.velocity.z(), s.euler.y(), s.euler.x(),
+                              c.vehicle.mass, g, c.altitude);                                    // (27)
+  in.tau_psi = yaw_torque(s.euler.z(), s.euler_rates.z(), c.yaw);                              // (28)
+  in.tau_theta = pitch_torque(force.x(), s.velocity.x(), s.euler.y(), s.euler_rates.y(), g, c.position);  // (49)
+  in.tau_phi = roll_torque(force.y(), s.velocity.y(), s.euler.x(), s.euler_rates.x(), g, c.position);     // (57)
+  return in;
+}
+
+QuadInput level_hover(const QuadState& s, double hold_altitude, const ControllerConfig& c) {
+  QuadInput in;
+  in.thrust = altitude_thrust(hold_altitude, s.position.z(), s.velocity.z(), s.euler.y(), s.euler.x(),
+                              c.vehicle.mass, c.vehicle.gravity, c.altitude);
+  // The yaw PD of eq. (28) reused for roll and pitch: drives both to level.
+  in.tau_psi = yaw_torque(s.euler.z(), s.euler_rates.z(), c.yaw);
+  in.tau_theta = yaw_torque(s.euler.y(), s.euler_rates.y(), c.yaw);
+  in.tau_phi = yaw_torque(s.euler.x(), s.euler_rates.x(), c.yaw);
+  return in;
+}
+
+}  // namespace swarm

@@ -1,0 +1,61 @@
+#pragma once
+// Formation error metrics the ground station logs (the paper's Figs. 6 and 8)
+// and the settle times. Pure.
+#include <limits>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/formation.hpp"
+
+namespace swarm {
+
+struct PairMetric {
+  VehicleId id_i = 0, id_j = 0;
+  double desired = 0;   // L_ijd, m
+  double distance = 0;  // L_ij (planar, as eq. 15), m
+  double error = 0;     // L~_ij = L_ijd - L_ij, m (eq. 16)
+};
+
+struct FormationMetrics {
+  std::vector<PairMetric> pairs;  // formation edges whose two vehicles are present, edge order
+  double max_error = 0;           // max |L~_ij|, m
+  double rms_error = 0;           // sqrt(mean L~_ij^2), m
+  double goal_error = std::numeric_limits<double>::quiet_NaN();  // |xi_leader - xi_g| (planar), m; NaN: no goal
+  double min_separation = std::numeric_limits<double>::infinity();  // min 3-D distance over all vehicle pairs, m
+  double min_obstacle_clearance = std::numeric_limits<double>::infinity();  // min planar clearance, m
+};
+
+// positions: vehicle id -> 3-D position (m).
+FormationMetrics compute_metrics(const std::map<VehicleId, Eigen::Vector3d>& positions, const Formation& formation,
+                                 const std::optional<Vec2>& goal, const std::vector<Obstacle>& obstacles);
+
+// Settle times as the issue defines them: the last time the max pair error
+// exceeded a threshold. Caller owns it and feeds every sample in time order.
+struct SettleTracker {
+  std::vector<double> thresholds{0.1, 0.05};  // m
+  std::vector<double> last_exceeded;           // sim s; NaN: never exceeded
+  double first_time = std::numeric_limits<double>::quiet_NaN();
+  void update(double time, double max_error);
+  // The settle time for thresholds[i]: last exceed time (or the first sample
+  // time if never exceeded). NaN before any sample.
+  double settle_time(std::size_t i) const;
+};
+
+}  // namespace swarm
+
+namespace swarm {
+
+// "Settled": max pair error and leader goal error (when there is a goal) both
+// within `tolerance` for `hold` seconds without a break.
+struct ConvergenceDetector {
+  double tolerance = 0.05;  // m
+  double hold = 3.0;        // s
+  double within_since = std::numeric_limits<double>::quiet_NaN();
+  // Returns true once settled (and stays true while the condition holds).
+  bool update(double time, const FormationMetrics& metrics);
+};
+
+}  // namespace swarm

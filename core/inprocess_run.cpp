@@ -1,0 +1,77 @@
+#include "core/inprocess_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarm {
+
+RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
+  std::vector<std::pair<VehicleId, QuadState>> initial;
+  for (const auto& v : sc.vehicles) initial.emplace_back(v.id, v.initial);
+  WorldState world = make_world(initial, sc.world);
+  Mission mission = mission_from_scenario(sc);
+  world.obstacles = mission.obstacles;
+  const auto ids = sc.vehicle_ids();
+  std::map<VehicleId, LocalFormation> local;
+  auto rebuild_local = [&] {
+    local.clear();
+    for (VehicleId id : ids) local[id] = local_formation(mission.formation, id);
+  };
+  rebuild_local();
+
+  RunResult result;
+  ConvergenceDetector detector{sc.run.settle_tolerance, sc.run.settle_hold_s};
+  const double duration = opt.duration_s >= 0 ? opt.duration_s : sc.run.duration_s;
+  const auto total_ticks = static_cast<std::uint64_t>(std::llround(duration * sc.world.state_rate_hz));
+  std::size_t next_event = 0;
+  std::vector<VehicleSnapshot> snapshot(world.vehicles.size());
+
+  for (std::uint64_t tick = 0; tick <= total_ticks; ++tick) {
+    // Mission timeline at this tick's time (applied before the agents look).
+    while (next_event < sc.timeline.size() && sc.timeline[next_event].time <= world.time + 1e-9) {
+      if (apply_event(mission, sc.timeline[next_event], sc.world.limits, ids).empty()) {
+        world.obstacles = mission.obstacles;
+        rebuild_local();
+      }
+      ++next_event;
+    }
+    for (std::size_t i = 0; i < world.vehicles.size(); ++i) {
+      const SimVehicle& v = world.vehicles[i];
+      snapshot[i] = {v.id, measured_state(world, v, sc.world), v.mode};
+    }
+    std::map<VehicleId, Eigen::Vector3d> positions;
+    for (const auto& v : world.vehicles) positions[v.id] = v.state.position;
+    const FormationMetrics metrics = compute_metrics(positions, mission.formation, mission.goal, mission.obstacles);
+    result.settle.update(world.time, metrics.max_error);
+    result.min_separation = std::min(result.min_separation, metrics.min_separation);
+    result.min_obstacle_clearance = std::min(result.min_obstacle_clearance, metrics.min_obstacle_clearance);
+    const bool settled = detector.update(world.time, metrics);
+    if (settled && !result.settled) {
+      result.settled = true;
+      result.settled_at = world.time;
+    }
+    result.final_metrics = metrics;
+    result.ticks = tick;
+
+    RunSample sample;
+    const bool record = opt.record_every_ticks > 0 && tick % static_cast<std::uint64_t>(opt.record_every_ticks) == 0;
+    for (VehicleId id : ids) {
+      const AgentCycleResult r = agent_cycle(id, snapshot, local[id], mission.goal, mission.obstacles, sc.controller);
+      apply_command(world, id, r.command);
+      if (record) sample.commands[id] = r.command;
+    }
+    if (record) {
+      sample.time = world.time;
+      sample.vehicles = snapshot;
+      sample.metrics = metrics;
+      result.samples.push_back(std::move(sample));
+    }
+    if ((settled && opt.stop_when_settled) || tick == total_ticks) break;
+    auto events = advance_tick(world, sc.world);
+    result.events.insert(result.events.end(), events.begin(), events.end());
+  }
+  result.final_mission = mission;
+  return result;
+}
+
+}  // namespace swarm

@@ -1,0 +1,44 @@
+#pragma once
+// The whole swarm flown in one process through the same libraries the DDS
+// processes use (agent_cycle, world, mission): the reference the multi-process
+// lockstep run must reproduce, and a fast batch runner.
+#include <map>
+#include <vector>
+
+#include "core/agent_cycle.hpp"
+#include "core/formation_metrics.hpp"
+#include "core/mission.hpp"
+#include "core/scenario.hpp"
+#include "core/world.hpp"
+
+namespace swarm {
+
+struct InProcessOptions {
+  double duration_s = -1;          // < 0: the scenario's run.duration_s
+  bool stop_when_settled = false;  // end once ConvergenceDetector says settled
+  int record_every_ticks = 1;      // keep every n-th tick's sample (0: none)
+};
+
+struct RunSample {
+  double time = 0;  // sim s
+  std::vector<VehicleSnapshot> vehicles;
+  std::map<VehicleId, QuadInput> commands;  // command computed at this tick
+  FormationMetrics metrics;
+};
+
+struct RunResult {
+  std::vector<RunSample> samples;
+  std::vector<WorldEvent> events;
+  FormationMetrics final_metrics;
+  SettleTracker settle;
+  bool settled = false;
+  double settled_at = -1;           // sim s when the detector first said settled
+  double min_separation = 1e9;      // over the whole run, m
+  double min_obstacle_clearance = 1e9;  // over the whole run, m
+  std::uint64_t ticks = 0;
+  Mission final_mission;
+};
+
+RunResult run_in_process(const Scenario& scenario, const InProcessOptions& options = {});
+
+}  // namespace swarm

@@ -1,0 +1,96 @@
+#include "core/mission.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+namespace swarm {
+
+Mission mission_from_scenario(const Scenario& s) {
+  Mission m;
+  m.formation = s.formation;
+  m.goal = s.goal;
+  m.obstacles = s.obstacles;
+  return m;
+}
+
+std::vector<std::string> apply_event(Mission& m, const TimelineEvent& e, const WorldLimits& limits,
+                                     const std::vector<VehicleId>& vehicles) {
+  using Kind = TimelineEvent::Kind;
+  auto find = [&m](unsigned id) {
+    return std::find_if(m.obstacles.begin(), m.obstacles.end(), [id](const Obstacle& o) { return o.id == id; });
+  };
+  switch (e.kind) {
+    case Kind::kGoal: {
+      auto problems = validate_goal(e.goal, limits, m.obstacles);
+      if (!problems.empty()) return problems;
+      m.goal = e.goal;
+      ++m.goal_revision;
+      return {};
+    }
+    case Kind::kClearGoal:
+      m.goal.reset();
+      ++m.goal_revision;
+      return {};
+    case Kind::kObstacleAdd:
+    case Kind::kObstacleMove: {
+      std::vector<Obstacle> next = m.obstacles;
+      auto it = std::find_if(next.begin(), next.end(), [&e](const Obstacle& o) { return o.id == e.obstacle.id; });
+      if (e.kind == Kind::kObstacleAdd && it != next.end())
+        return {"obstacle " + std::to_string(e.obstacle.id) + " exists already (use move)"};
+      if (e.kind == Kind::kObstacleMove && it == next.end())
+        return {"obstacle " + std::to_string(e.obstacle.id) + " does not exist (use add)"};
+      if (it == next.end()) next.push_back(e.obstacle); else *it = e.obstacle;
+      auto problems = validate_obstacles(next, limits);
+      if (m.goal) {
+        auto goal_problems = validate_goal(*m.goal, limits, next);
+        for (auto& p : goal_problems) problems.push_back("obstacle " + std::to_string(e.obstacle.id) + " would cover the goal: " + p);
+      }
+      if (!problems.empty()) return problems;
+      m.obstacles = next;
+      ++m.obstacles_revision;
+      return {};
+    }
+    case Kind::kObstacleRemove: {
+      auto it = find(e.obstacle.id);
+      if (it == m.obstacles.end()) return {"obstacle " + std::to_string(e.obstacle.id) + " does not exist"};
+      m.obstacles.erase(it);
+      ++m.obstacles_revision;
+      return {};
+    }
+    case Kind::kFormation: {
+      if (!e.formation) return {"formation change carries no formation"};
+      auto problems = validate_formation(*e.formation, vehicles);
+      if (!problems.empty()) return problems;
+      m.formation = *e.formation;
+      ++m.formation_revision;
+      return {};
+    }
+    case Kind::kLeader: {
+      Formation next = m.formation;
+      next.leader = e.leader;
+      auto problems = validate_formation(next, vehicles);
+      if (!problems.empty()) return problems;
+      m.formation = next;
+      ++m.formation_revision;
+      return {};
+    }
+  }
+  return {"unknown event"};
+}
+
+std::string describe(const TimelineEvent& e) {
+  using Kind = TimelineEvent::Kind;
+  std::ostringstream s;
+  switch (e.kind) {
+    case Kind::kGoal: s << "goal -> (" << e.goal.x() << ", " << e.goal.y() << ")"; break;
+    case Kind::kClearGoal: s << "goal cleared"; break;
+    case Kind::kObstacleAdd: s << "obstacle " << e.obstacle.id << " added at (" << e.obstacle.center.x() << ", " << e.obstacle.center.y() << ") r " << e.obstacle.radius; break;
+    case Kind::kObstacleMove: s << "obstacle " << e.obstacle.id << " moved to (" << e.obstacle.center.x() << ", " << e.obstacle.center.y() << ") r " << e.obstacle.radius; break;
+    case Kind::kObstacleRemove: s << "obstacle " << e.obstacle.id << " removed"; break;
+    case Kind::kFormation: s << "formation -> " << (e.formation ? e.formation->name : "?"); break;
+    case Kind::kLeader: s << "leader -> " << e.leader; break;
+  }
+  return s.str();
+}
+
+}  // namespace swarm

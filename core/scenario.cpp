@@ -1,0 +1,446 @@
+#include "core/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/formation_shapes.hpp"
+
+namespace swarm {
+namespace {
+
+[[noreturn]] void fail(const std::string& field, const std::string& what) {
+  throw ScenarioError(field + ": " + what);
+}
+
+std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+
+// Reads a scalar of type T from node[key] (field path `path`), or returns fallback when absent.
+template <typename T>
+T get(const YAML::Node& node, const std::string& key, const std::string& path, T fallback) {
+  const YAML::Node child = node[key];
+  if (!child || child.IsNull()) return fallback;
+  if (!child.IsScalar()) fail(join(path, key), "expected a single value");
+  try {
+    return child.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(join(path, key), "cannot read '" + child.Scalar() + "' as " +
+                              (std::is_same_v<T, std::string> ? "text" : std::is_same_v<T, bool> ? "true/false" : "a number"));
+  }
+}
+
+double get_number(const YAML::Node& node, const std::string& key, const std::string& path, double fallback) {
+  const double v = get<double>(node, key, path, fallback);
+  if (!std::isfinite(v)) fail(join(path, key), "must be a finite number");
+  return v;
+}
+double get_positive(const YAML::Node& node, const std::string& key, const std::string& path, double fallback) {
+  const double v = get_number(node, key, path, fallback);
+  if (!(v > 0)) fail(join(path, key), "must be > 0 (got " + std::to_string(v) + ")");
+  return v;
+}
+double get_non_negative(const YAML::Node& node, const std::string& key, const std::string& path, double fallback) {
+  const double v = get_number(node, key, path, fallback);
+  if (v < 0) fail(join(path, key), "must be >= 0 (got " + std::to_string(v) + ")");
+  return v;
+}
+
+std::vector<double> get_numbers(const YAML::Node& node, const std::string& path, std::size_t min_count,
+                                std::size_t max_count) {
+  if (!node.IsSequence()) fail(path, "expected a list of numbers like [1.0, 2.0]");
+  if (node.size() < min_count || node.size() > max_count)
+    fail(path, "expected " + (min_count == max_count ? std::to_string(min_count)
+                                                     : std::to_string(min_count) + " to " + std::to_string(max_count)) +
+                   " numbers, got " + std::to_string(node.size()));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string p = path + "[" + std::to_string(i) + "]";
+    if (!node[i].IsScalar()) fail(p, "expected a number");
+    double v;
+    try { v = node[i].as<double>(); } catch (const YAML::Exception&) { fail(p, "cannot read '" + node[i].Scalar() + "' as a number"); }
+    if (!std::isfinite(v)) fail(p, "must be a finite number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+void check_keys(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> allowed) {
+  if (!node.IsMap()) fail(path.empty() ? "scenario" : path, "expected a mapping (key: value lines)");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) == allowed.end()) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      fail(join(path, key), "unknown key (allowed here: " + list + ")");
+    }
+  }
+}
+
+VehicleId get_id(const YAML::Node& node, const std::string& key, const std::string& path) {
+  const double v = get_number(node, key, path, -1);
+  if (v < 1 || v != std::floor(v) || v > 1e6) fail(join(path, key), "must be a whole number >= 1");
+  return static_cast<VehicleId>(v);
+}
+
+Vec2 get_xy(const YAML::Node& node, const std::string& path) {
+  if (node.IsSequence()) {
+    const auto v = get_numbers(node, path, 2, 2);
+    return {v[0], v[1]};
+  }
+  check_keys(node, path, {"x", "y"});
+  if (!node["x"] || !node["y"]) fail(path, "needs both x and y");
+  return {get_number(node, "x", path, 0), get_number(node, "y", path, 0)};
+}
+
+Obstacle parse_obstacle(const YAML::Node& node, const std::string& path, bool id_only = false) {
+  Obstacle o;
+  if (id_only) {
+    check_keys(node, path, {"id"});
+    o.id = get_id(node, "id", path);
+    return o;
+  }
+  check_keys(node, path, {"id", "x", "y", "radius"});
+  for (const char* k : {"id", "x", "y", "radius"})
+    if (!node[k]) fail(join(path, k), "is required");
+  o.id = get_id(node, "id", path);
+  o.center = {get_number(node, "x", path, 0), get_number(node, "y", path, 0)};
+  o.radius = get_positive(node, "radius", path, 0);
+  return o;
+}
+
+void parse_saturation(const YAML::Node& node, const std::string& path, NestedSaturationParams& p) {
+  check_keys(node, path, {"gains", "bounds", "bounds_order"});
+  if (node["gains"]) {
+    const auto g = get_numbers(node["gains"], join(path, "gains"), 4, 4);
+    for (int i = 0; i < 4; ++i) {
+      if (!(g[i] > 0)) fail(join(path, "gains") + "[" + std::to_string(i) + "]", "k" + std::to_string(i + 1) + " must be > 0");
+      p.gains[i] = g[i];
+    }
+  }
+  if (node["bounds"]) {
+    const auto b = get_numbers(node["bounds"], join(path, "bounds"), 4, 4);
+    for (int i = 0; i < 4; ++i) {
+      if (!(b[i] > 0)) fail(join(path, "bounds") + "[" + std::to_string(i) + "]", "b" + std::to_string(i + 1) + " must be > 0");
+      p.bounds[i] = b[i];
+    }
+  }
+  const std::string order = get<std::string>(node, "bounds_order", path, "b1_innermost");
+  if (order == "b1_innermost") p.bounds_order = BoundsOrder::kB1Innermost;
+  else if (order == "b1_outermost") p.bounds_order = BoundsOrder::kB1Outermost;
+  else fail(join(path, "bounds_order"), "must be b1_innermost (eq. 49) or b1_outermost, got '" + order + "'");
+}
+
+Formation parse_formation(const YAML::Node& node, const std::string& path, const std::vector<VehicleId>& ids,
+                          const Formation* previous) {
+  check_keys(node, path, {"name", "members", "leader", "distances", "edges", "shape", "spacing", "density",
+                          "gains", "collision_avoidance_distance"});
+  Formation f;
+  if (previous) f = *previous;
+  std::vector<VehicleId> members = previous ? previous->members : ids;
+  if (node["members"]) {
+    if (!node["members"].IsSequence()) fail(join(path, "members"), "expected a list of vehicle ids");
+    members.clear();
+    for (std::size_t i = 0; i < node["members"].size(); ++i) {
+      YAML::Node wrap;
+      wrap["id"] = node["members"][i];
+      members.push_back(get_id(wrap, "id", join(path, "members") + "[" + std::to_string(i) + "]"));
+    }
+  }
+  VehicleId leader = previous ? previous->leader : (members.empty() ? 0 : members.front());
+  if (node["leader"]) leader = get_id(node, "leader", path);
+  const int kinds = (node["distances"] ? 1 : 0) + (node["edges"] ? 1 : 0) + (node["shape"] ? 1 : 0);
+  if (kinds > 1) fail(path, "give only one of distances (matrix), edges (list) or shape");
+  if (kinds == 0 && !previous) fail(path, "needs distances (matrix), edges (list) or shape");
+  PairGains gains = f.gains;
+  if (node["gains"]) {
+    check_keys(node["gains"], join(path, "gains"), {"k", "b"});
+    gains.k = get_positive(node["gains"], "k", join(path, "gains"), gains.k);
+    gains.b = get_positive(node["gains"], "b", join(path, "gains"), gains.b);
+  }
+  const double avoidance = get_non_negative(node, "collision_avoidance_distance", path, f.collision_avoidance_distance);
+  if (node["distances"]) {
+    const YAML::Node m = node["distances"];
+    const std::string mp = join(path, "distances");
+    if (!m.IsSequence()) fail(mp, "expected a square matrix (list of rows)");
+    if (m.size() != members.size())
+      fail(mp, "has " + std::to_string(m.size()) + " rows but the formation has " + std::to_string(members.size()) + " members");
+    Eigen::MatrixXd d(m.size(), m.size());
+    for (std::size_t r = 0; r < m.size(); ++r) {
+      const auto row = get_numbers(m[r], mp + "[" + std::to_string(r) + "]", m.size(), m.size());
+      for (std::size_t c = 0; c < row.size(); ++c) d(r, c) = row[c];
+    }
+    for (std::size_t r = 0; r < m.size(); ++r) {
+      if (d(r, r) != 0) fail(mp + "[" + std::to_string(r) + "][" + std::to_string(r) + "]", "diagonal must be 0");
+      for (std::size_t c = r + 1; c < m.size(); ++c) {
+        if (d(r, c) != d(c, r))
+          fail(mp, "is not symmetric: [" + std::to_string(r) + "][" + std::to_string(c) + "] != [" + std::to_string(c) + "][" + std::to_string(r) + "]");
+        if (!(d(r, c) > 0))
+          fail(mp + "[" + std::to_string(r) + "][" + std::to_string(c) + "]", "off-diagonal distances must be > 0");
+      }
+    }
+    f = formation_from_matrix(members, leader, d);
+    f.name = "custom";
+  } else if (node["edges"]) {
+    const YAML::Node e = node["edges"];
+    if (!e.IsSequence()) fail(join(path, "edges"), "expected a list of {i, j, distance}");
+    f.edges.clear();
+    for (std::size_t k = 0; k < e.size(); ++k) {
+      const std::string ep = join(path, "edges") + "[" + std::to_string(k) + "]";
+      check_keys(e[k], ep, {"i", "j", "distance"});
+      f.edges.push_back({get_id(e[k], "i", ep), get_id(e[k], "j", ep), get_positive(e[k], "distance", ep, 0)});
+    }
+    f.members = members;
+    f.leader = leader;
+    f.name = "custom";
+  } else if (node["shape"]) {
+    ShapeOptions opts;
+    opts.spacing = get_positive(node, "spacing", path, 2.0);
+    const std::string density = get<std::string>(node, "density", path, "auto");
+    if (density == "auto") opts.density = ShapeOptions::Density::kAuto;
+    else if (density == "dense") opts.density = ShapeOptions::Density::kDense;
+    else if (density == "sparse") opts.density = ShapeOptions::Density::kSparse;
+    else fail(join(path, "density"), "must be auto, dense or sparse");
+    const std::string shape = get<std::string>(node, "shape", path, "");
+    try {
+      f = make_shape(shape, members, leader, opts);
+    } catch (const std::invalid_argument& e) {
+      fail(join(path, "shape"), e.what());
+    }
+  } else {
+    f.members = members;
+    f.leader = leader;
+  }
+  f.gains = gains;
+  f.collision_avoidance_distance = avoidance;
+  if (node["name"]) f.name = get<std::string>(node, "name", path, f.name);
+  const auto problems = validate_formation(f, ids);
+  if (!problems.empty()) fail(path, problems.front());
+  return f;
+}
+
+}  // namespace
+
+std::vector<VehicleId> Scenario::vehicle_ids() const {
+  std::vector<VehicleId> ids;
+  for (const auto& v : vehicles) ids.push_back(v.id);
+  return ids;
+}
+
+std::vector<std::string> validate_goal(const Vec2& goal, const WorldLimits& limits, const std::vector<Obstacle>& obstacles) {
+  std::vector<std::string> problems;
+  if (!goal.allFinite()) {
+    problems.push_back("goal is not a finite position");
+    return problems;
+  }
+  if (!limits.contains(goal.x(), goal.y())) {
+    std::ostringstream s;
+    s << "goal (" << goal.x() << ", " << goal.y() << ") is outside the world limits x [" << limits.x_min << ", "
+      << limits.x_max << "], y [" << limits.y_min << ", " << limits.y_max << "]";
+    problems.push_back(s.str());
+  }
+  for (const auto& o : obstacles)
+    if (obstacle_clearance(goal, o) < 0)
+      problems.push_back("goal (" + std::to_string(goal.x()) + ", " + std::to_string(goal.y()) + ") is inside obstacle " + std::to_string(o.id));
+  return problems;
+}
+
+std::vector<std::string> validate_obstacles(const std::vector<Obstacle>& obstacles, const WorldLimits& limits) {
+  std::vector<std::string> problems;
+  std::set<unsigned> ids;
+  for (const auto& o : obstacles) {
+    const std::string name = "obstacle " + std::to_string(o.id);
+    if (o.id == 0) problems.push_back("obstacle id 0 is reserved (ids start at 1)");
+    if (!ids.insert(o.id).second) problems.push_back(name + " is given twice");
+    if (!o.center.allFinite() || !std::isfinite(o.radius)) {
+      problems.push_back(name + " has a non-finite position or radius");
+      continue;
+    }
+    if (!(o.radius > 0)) problems.push_back(name + " radius must be > 0");
+    if (!limits.contains(o.center.x(), o.center.y())) problems.push_back(name + " centre is outside the world limits");
+  }
+  return problems;
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(source + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  try {
+    Scenario s;
+    s.source = source;
+    if (!root || root.IsNull()) fail("scenario", "file is empty");
+    check_keys(root, "", {"name", "description", "world", "vehicle", "vehicles", "formation", "goal", "obstacles",
+                          "controller", "agent", "run", "disturbances", "timeline"});
+    s.name = get<std::string>(root, "name", "", "unnamed");
+    s.description = get<std::string>(root, "description", "", "");
+
+    if (const YAML::Node w = root["world"]) {
+      check_keys(w, "world", {"limits", "physics_rate_hz", "state_rate_hz", "command_timeout_s", "collision_distance_m"});
+      s.world.physics_rate_hz = get_positive(w, "physics_rate_hz", "world", s.world.physics_rate_hz);
+      s.world.state_rate_hz = get_positive(w, "state_rate_hz", "world", s.world.state_rate_hz);
+      if (s.world.state_rate_hz > s.world.physics_rate_hz) fail("world.state_rate_hz", "must not exceed physics_rate_hz");
+      s.world.command_timeout_s = get_positive(w, "command_timeout_s", "world", s.world.command_timeout_s);
+      s.world.collision_distance = get_positive(w, "collision_distance_m", "world", s.world.collision_distance);
+      if (const YAML::Node l = w["limits"]) {
+        check_keys(l, "world.limits", {"x", "y", "z"});
+        auto range = [&](const char* k, double& lo, double& hi) {
+          if (!l[k]) return;
+          const auto v = get_numbers(l[k], std::string("world.limits.") + k, 2, 2);
+          if (!(v[0] < v[1])) fail(std::string("world.limits.") + k, "needs [min, max] with min < max");
+          lo = v[0];
+          hi = v[1];
+        };
+        range("x", s.world.limits.x_min, s.world.limits.x_max);
+        range("y", s.world.limits.y_min, s.world.limits.y_max);
+        range("z", s.world.limits.z_min, s.world.limits.z_max);
+      }
+    }
+    if (const YAML::Node v = root["vehicle"]) {
+      check_keys(v, "vehicle", {"mass_kg", "gravity_mps2", "ground_contact"});
+      s.world.vehicle.mass = get_positive(v, "mass_kg", "vehicle", s.world.vehicle.mass);
+      s.world.vehicle.gravity = get_positive(v, "gravity_mps2", "vehicle", s.world.vehicle.gravity);
+      s.world.vehicle.ground_contact = get<bool>(v, "ground_contact", "vehicle", true);
+    }
+    s.controller.vehicle = s.world.vehicle;
+
+    const YAML::Node vs = root["vehicles"];
+    if (!vs) fail("vehicles", "is required: a list of {id, position: [x, y, z]}");
+    if (!vs.IsSequence() || vs.size() == 0) fail("vehicles", "expected a non-empty list");
+    if (vs.size() > 512) fail("vehicles", "at most 512 vehicles (the SwarmState bound in idl/swarm.idl)");
+    std::set<VehicleId> seen;
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+      const std::string p = "vehicles[" + std::to_string(i) + "]";
+      check_keys(vs[i], p, {"id", "position", "yaw"});
+      VehicleSpec spec;
+      spec.id = get_id(vs[i], "id", p);
+      if (!seen.insert(spec.id).second) fail(p + ".id", "vehicle id " + std::to_string(spec.id) + " is used twice");
+      if (!vs[i]["position"]) fail(p + ".position", "is required");
+      const auto pos = get_numbers(vs[i]["position"], p + ".position", 2, 3);
+      spec.initial.position = {pos[0], pos[1], pos.size() > 2 ? pos[2] : 0.0};
+      if (!s.world.limits.contains(pos[0], pos[1])) fail(p + ".position", "is outside the world limits");
+      if (spec.initial.position.z() < 0) fail(p + ".position", "z must be >= 0 (the ground)");
+      spec.initial.euler.z() = get_number(vs[i], "yaw", p, 0.0);
+      s.vehicles.push_back(spec);
+    }
+    std::sort(s.vehicles.begin(), s.vehicles.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+    const auto ids = s.vehicle_ids();
+
+    if (!root["formation"]) fail("formation", "is required");
+    s.formation = parse_formation(root["formation"], "formation", ids, nullptr);
+
+    if (root["obstacles"]) {
+      const YAML::Node os = root["obstacles"];
+      if (!os.IsSequence()) fail("obstacles", "expected a list of {id, x, y, radius}");
+      for (std::size_t i = 0; i < os.size(); ++i) s.obstacles.push_back(parse_obstacle(os[i], "obstacles[" + std::to_string(i) + "]"));
+      const auto problems = validate_obstacles(s.obstacles, s.world.limits);
+      if (!problems.empty()) fail("obstacles", problems.front());
+    }
+    if (root["goal"] && !root["goal"].IsNull()) {
+      s.goal = get_xy(root["goal"], "goal");
+      const auto problems = validate_goal(*s.goal, s.world.limits, s.obstacles);
+      if (!problems.empty()) fail("goal", problems.front());
+    }
+
+    if (const YAML::Node c = root["controller"]) {
+      check_keys(c, "controller", {"altitude_setpoint_m", "nested_saturation", "altitude", "yaw", "obstacle"});
+      s.controller.altitude_setpoint = get_positive(c, "altitude_setpoint_m", "controller", s.controller.altitude_setpoint);
+      if (c["nested_saturation"]) parse_saturation(c["nested_saturation"], "controller.nested_saturation", s.controller.position);
+      if (const YAML::Node a = c["altitude"]) {
+        check_keys(a, "controller.altitude", {"kp", "kv", "max_thrust_ratio"});
+        s.controller.altitude.kp = get_positive(a, "kp", "controller.altitude", s.controller.altitude.kp);
+        s.controller.altitude.kv = get_positive(a, "kv", "controller.altitude", s.controller.altitude.kv);
+        s.controller.altitude.max_thrust_ratio = get_positive(a, "max_thrust_ratio", "controller.altitude", s.controller.altitude.max_thrust_ratio);
+        if (s.controller.altitude.max_thrust_ratio <= 1.0) fail("controller.altitude.max_thrust_ratio", "must be > 1 or the vehicle cannot hover");
+      }
+      if (const YAML::Node y = c["yaw"]) {
+        check_keys(y, "controller.yaw", {"kp", "kv"});
+        s.controller.yaw.kp = get_positive(y, "kp", "controller.yaw", s.controller.yaw.kp);
+        s.controller.yaw.kv = get_positive(y, "kv", "controller.yaw", s.controller.yaw.kv);
+      }
+      if (const YAML::Node o = c["obstacle"]) {
+        check_keys(o, "controller.obstacle", {"k_rep", "influence_distance_m", "max_force_m"});
+        s.controller.obstacle.k_rep = get_positive(o, "k_rep", "controller.obstacle", s.controller.obstacle.k_rep);
+        s.controller.obstacle.influence_distance = get_positive(o, "influence_distance_m", "controller.obstacle", s.controller.obstacle.influence_distance);
+        s.controller.obstacle.max_force = get_positive(o, "max_force_m", "controller.obstacle", s.controller.obstacle.max_force);
+      }
+    }
+    s.world.failsafe = s.controller;
+
+    if (const YAML::Node a = root["agent"]) {
+      check_keys(a, "agent", {"rate_hz", "input_timeout_s"});
+      s.agent.rate_hz = get_positive(a, "rate_hz", "agent", s.agent.rate_hz);
+      s.agent.input_timeout_s = get_positive(a, "input_timeout_s", "agent", s.agent.input_timeout_s);
+    }
+    if (const YAML::Node r = root["run"]) {
+      check_keys(r, "run", {"duration_s", "settle_tolerance_m", "settle_hold_s"});
+      s.run.duration_s = get_positive(r, "duration_s", "run", s.run.duration_s);
+      s.run.settle_tolerance = get_positive(r, "settle_tolerance_m", "run", s.run.settle_tolerance);
+      s.run.settle_hold_s = get_non_negative(r, "settle_hold_s", "run", s.run.settle_hold_s);
+    }
+    if (const YAML::Node d = root["disturbances"]) {
+      check_keys(d, "disturbances", {"wind_mps2", "gust_stddev_mps2", "gust_time_constant_s", "position_noise_m",
+                                     "velocity_noise_mps", "seed"});
+      auto& dist = s.world.disturbances;
+      if (d["wind_mps2"]) {
+        const auto w = get_numbers(d["wind_mps2"], "disturbances.wind_mps2", 2, 2);
+        dist.wind_acceleration = {w[0], w[1]};
+      }
+      dist.gust_stddev = get_non_negative(d, "gust_stddev_mps2", "disturbances", 0.0);
+      dist.gust_time_constant = get_positive(d, "gust_time_constant_s", "disturbances", dist.gust_time_constant);
+      dist.position_noise_stddev = get_non_negative(d, "position_noise_m", "disturbances", 0.0);
+      dist.velocity_noise_stddev = get_non_negative(d, "velocity_noise_mps", "disturbances", 0.0);
+      dist.seed = static_cast<std::uint64_t>(get_non_negative(d, "seed", "disturbances", 1.0));
+    }
+    if (const YAML::Node t = root["timeline"]) {
+      if (!t.IsSequence()) fail("timeline", "expected a list of {at: seconds, <change>: ...}");
+      const Formation* current = &s.formation;
+      std::vector<Formation> formations;  // keeps the chain of formations alive
+      formations.reserve(t.size());
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const std::string p = "timeline[" + std::to_string(i) + "]";
+        check_keys(t[i], p, {"at", "goal", "clear_goal", "obstacle_add", "obstacle_move", "obstacle_remove", "formation", "leader"});
+        if (!t[i]["at"]) fail(p + ".at", "is required (simulated seconds)");
+        TimelineEvent e;
+        e.time = get_non_negative(t[i], "at", p, 0);
+        if (t[i].size() != 2) fail(p, "needs exactly one change besides 'at'");
+        if (t[i]["goal"]) { e.kind = TimelineEvent::Kind::kGoal; e.goal = get_xy(t[i]["goal"], p + ".goal");
+          const auto problems = validate_goal(e.goal, s.world.limits, {});
+          if (!problems.empty()) fail(p + ".goal", problems.front()); }
+        else if (t[i]["clear_goal"]) e.kind = TimelineEvent::Kind::kClearGoal;
+        else if (t[i]["obstacle_add"]) { e.kind = TimelineEvent::Kind::kObstacleAdd; e.obstacle = parse_obstacle(t[i]["obstacle_add"], p + ".obstacle_add"); }
+        else if (t[i]["obstacle_move"]) { e.kind = TimelineEvent::Kind::kObstacleMove; e.obstacle = parse_obstacle(t[i]["obstacle_move"], p + ".obstacle_move"); }
+        else if (t[i]["obstacle_remove"]) { e.kind = TimelineEvent::Kind::kObstacleRemove; e.obstacle = parse_obstacle(t[i]["obstacle_remove"], p + ".obstacle_remove", true); }
+        else if (t[i]["leader"]) { e.kind = TimelineEvent::Kind::kLeader; e.leader = get_id(t[i], "leader", p);
+          if (!seen.count(e.leader)) fail(p + ".leader", "names unknown vehicle " + std::to_string(e.leader)); }
+        else if (t[i]["formation"]) { e.kind = TimelineEvent::Kind::kFormation;
+          formations.push_back(parse_formation(t[i]["formation"], p + ".formation", ids, current));
+          current = &formations.back();
+          e.formation = formations.back(); }
+        s.timeline.push_back(e);
+      }
+      std::stable_sort(s.timeline.begin(), s.timeline.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
+    }
+    return s;
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(source + ": " + e.what());
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source + ": " + e.what());
+  }
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path + ": cannot open the scenario file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_scenario(buffer.str(), path);
+}
+
+}  // namespace swarm

@@ -1,0 +1,74 @@
+#pragma once
+// A scenario file (YAML): vehicles, world, mission, controller parameters,
+// faults and a timeline of mission changes. Loaded once, validated field by
+// field; any problem throws ScenarioError whose message names the field.
+// See deploy/scenarios/paper_delta.yaml for a fully commented example.
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/formation.hpp"
+#include "core/formation_controller.hpp"
+#include "core/world.hpp"
+
+namespace swarm {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct VehicleSpec {
+  VehicleId id = 0;
+  QuadState initial;  // position and yaw from the file, at rest
+};
+
+// A mission change at a simulated time (issue: scenario timelines).
+struct TimelineEvent {
+  enum class Kind { kGoal, kClearGoal, kObstacleAdd, kObstacleMove, kObstacleRemove, kFormation, kLeader };
+  double time = 0;   // sim s
+  Kind kind = Kind::kGoal;
+  Vec2 goal = Vec2::Zero();
+  Obstacle obstacle;            // add/move: full obstacle; remove: id only
+  std::optional<Formation> formation;  // kFormation
+  VehicleId leader = 0;         // kLeader
+};
+
+struct AgentConfig {
+  double rate_hz = 100.0;            // control cycles per second (realtime)
+  double input_timeout_s = 0.5;      // older swarm state: hold a level hover
+};
+
+struct RunConfig {
+  double duration_s = 120.0;          // sim s a run lasts unless settled earlier
+  double settle_tolerance = 0.05;     // m, max pair error and goal error to call it settled
+  double settle_hold_s = 3.0;         // sim s the tolerance must hold
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;           // file path or "<string>"
+  WorldConfig world;
+  std::vector<VehicleSpec> vehicles;  // sorted by id
+  Formation formation;
+  std::optional<Vec2> goal;
+  std::vector<Obstacle> obstacles;
+  ControllerConfig controller;
+  AgentConfig agent;
+  RunConfig run;
+  std::vector<TimelineEvent> timeline;  // sorted by time
+  std::vector<VehicleId> vehicle_ids() const;
+};
+
+Scenario load_scenario(const std::string& path);
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source = "<string>");
+
+// Problems with a goal or obstacle set against the world and each other; empty
+// when valid. Shared by the loader, the ground station and the agents.
+std::vector<std::string> validate_goal(const Vec2& goal, const WorldLimits& limits,
+                                       const std::vector<Obstacle>& obstacles);
+std::vector<std::string> validate_obstacles(const std::vector<Obstacle>& obstacles, const WorldLimits& limits);
+
+}  // namespace swarm

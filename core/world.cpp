@@ -1,0 +1,151 @@
+#include "core/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarm {
+
+const char* to_string(VehicleMode mode) {
+  switch (mode) {
+    case VehicleMode::kWaiting: return "waiting";
+    case VehicleMode::kActive: return "active";
+    case VehicleMode::kFailsafe: return "failsafe";
+  }
+  return "?";
+}
+
+int WorldConfig::physics_steps_per_tick() const {
+  return std::max(1, static_cast<int>(std::lround(physics_rate_hz / state_rate_hz)));
+}
+
+WorldState make_world(const std::vector<std::pair<VehicleId, QuadState>>& initial, const WorldConfig& config) {
+  WorldState w;
+  w.rng.seed(config.disturbances.seed);
+  for (const auto& [id, state] : initial) {
+    SimVehicle v;
+    v.id = id;
+    v.state = state;
+    v.hold_altitude = state.position.z();
+    w.vehicles.push_back(v);
+  }
+  std::sort(w.vehicles.begin(), w.vehicles.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  return w;
+}
+
+SimVehicle* find_vehicle(WorldState& w, VehicleId id) {
+  auto it = std::lower_bound(w.vehicles.begin(), w.vehicles.end(), id,
+                             [](const SimVehicle& v, VehicleId x) { return v.id < x; });
+  return (it != w.vehicles.end() && it->id == id) ? &*it : nullptr;
+}
+
+void apply_command(WorldState& w, VehicleId id, const QuadInput& command) {
+  if (SimVehicle* v = find_vehicle(w, id)) {
+    v->command = command;
+    v->last_command_time = w.time;
+  }
+}
+
+namespace {
+
+QuadInput effective_input(const SimVehicle& v, const WorldConfig& c) {
+  switch (v.mode) {
+    case VehicleMode::kActive: return v.command;
+    case VehicleMode::kFailsafe: return level_hover(v.state, v.hold_altitude, c.failsafe);
+    case VehicleMode::kWaiting:
+      if (v.state.position.z() <= 0.0) return QuadInput{};  // motors idle on the ground
+      return level_hover(v.state, v.hold_altitude, c.failsafe);
+  }
+  return QuadInput{};
+}
+
+void update_modes(WorldState& w, const WorldConfig& c, std::vector<WorldEvent>& events) {
+  for (SimVehicle& v : w.vehicles) {
+    const bool has_command = v.last_command_time >= 0.0;
+    // Small slack so "timeout = 0.5 s" at 100 Hz does not flip on rounding.
+    const bool fresh = has_command && (w.time - v.last_command_time) <= c.command_timeout_s + 1e-9;
+    if (v.mode != VehicleMode::kFailsafe && has_command && !fresh) {
+      v.mode = VehicleMode::kFailsafe;
+      v.hold_altitude = v.state.position.z();
+      events.push_back({WorldEventKind::kFailsafeEnter, w.time, v.id, 0, 0.0});
+    } else if (v.mode == VehicleMode::kFailsafe && fresh) {
+      v.mode = VehicleMode::kActive;
+      events.push_back({WorldEventKind::kFailsafeExit, w.time, v.id, 0, 0.0});
+    } else if (v.mode == VehicleMode::kWaiting && fresh) {
+      v.mode = VehicleMode::kActive;
+    }
+  }
+}
+
+void detect_collisions(WorldState& w, const WorldConfig& c, std::vector<WorldEvent>& events) {
+  for (std::size_t a = 0; a < w.vehicles.size(); ++a) {
+    for (std::size_t b = a + 1; b < w.vehicles.size(); ++b) {
+      const auto& va = w.vehicles[a];
+      const auto& vb = w.vehicles[b];
+      const double d = (va.state.position - vb.state.position).norm();
+      const auto key = std::make_pair(va.id, vb.id);
+      if (d < c.collision_distance) {
+        if (w.vehicle_contacts.insert(key).second)
+          events.push_back({WorldEventKind::kCollisionVehicles, w.time, va.id, vb.id, d});
+      } else {
+        w.vehicle_contacts.erase(key);
+      }
+    }
+  }
+  for (const SimVehicle& v : w.vehicles) {
+    for (const Obstacle& o : w.obstacles) {
+      const double clearance = obstacle_clearance(v.state.position.head<2>(), o);
+      const auto key = std::make_pair(v.id, static_cast<std::uint32_t>(o.id));
+      if (clearance < 0.0) {
+        if (w.obstacle_contacts.insert(key).second)
+          events.push_back({WorldEventKind::kCollisionObstacle, w.time, v.id, o.id, clearance});
+      } else {
+        w.obstacle_contacts.erase(key);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<WorldEvent> advance_tick(WorldState& w, const WorldConfig& c) {
+  std::vector<WorldEvent> events;
+  update_modes(w, c, events);
+  const int steps = c.physics_steps_per_tick();
+  const double dt = 1.0 / (c.state_rate_hz * steps);
+  const Disturbances& dist = c.disturbances;
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (SimVehicle& v : w.vehicles) {
+    const QuadInput input = effective_input(v, c);
+    for (int s = 0; s < steps; ++s) {
+      v.state = rk4_step(v.state, input, c.vehicle, dt);
+      if (dist.wind_acceleration.squaredNorm() > 0 || dist.gust_stddev > 0) {
+        // Wind as an extra horizontal acceleration, applied after the step
+        // (first-order splitting): a = wind + gust, gust Gauss-Markov.
+        if (dist.gust_stddev > 0) {
+          const double decay = std::exp(-dt / dist.gust_time_constant);
+          const double kick = dist.gust_stddev * std::sqrt(1.0 - decay * decay);
+          v.gust = decay * v.gust + kick * Eigen::Vector2d(normal(w.rng), normal(w.rng));
+        }
+        if (v.state.position.z() > 0.0)
+          v.state.velocity.head<2>() += dt * (dist.wind_acceleration + v.gust);
+      }
+    }
+  }
+  w.tick += 1;
+  w.time = static_cast<double>(w.tick) * c.tick_period();
+  detect_collisions(w, c, events);
+  return events;
+}
+
+QuadState measured_state(WorldState& w, const SimVehicle& v, const WorldConfig& c) {
+  QuadState s = v.state;
+  const Disturbances& d = c.disturbances;
+  if (d.position_noise_stddev > 0 || d.velocity_noise_stddev > 0) {
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (int i = 0; i < 3; ++i) s.position[i] += d.position_noise_stddev * normal(w.rng);
+    for (int i = 0; i < 3; ++i) s.velocity[i] += d.velocity_noise_stddev * normal(w.rng);
+  }
+  return s;
+}
+
+}  // namespace swarm
