@@ -1,1 +1,12 @@
-# dds
+# The DDS adapter layer shared by the three processes: participant set-up
+# (transports, discovery, embedded QoS profiles), message <-> domain
+# translators, and the fault-injection transport.
+add_library(swarm_dds STATIC
+  participant.cpp
+  translators.cpp
+  fault_injection.cpp)
+add_library(swarm::dds ALIAS swarm_dds)
+target_include_directories(swarm_dds PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_dds
+  PUBLIC swarm::msgs swarm::scenario swarm::agent_cycle fastrtps fastcdr spdlog::spdlog Threads::Threads
+  PRIVATE swarm::warnings)

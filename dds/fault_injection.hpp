@@ -1,0 +1,44 @@
+#pragma once
+// Network fault injection on outbound DDS traffic: one-way delay (fixed plus
+// jitter) and drop probability, seeded. Implemented as a Fast DDS 2.9
+// ChainingTransport wrapped around UDPv4 (shared memory must be off when it
+// is active, or local traffic bypasses it). Off unless a FaultConfig with a
+// non-zero delay or drop is given.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <fastdds/rtps/transport/TransportDescriptorInterface.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+
+namespace swarm::dds {
+
+struct FaultConfig {
+  double delay_ms = 0.0;    // fixed one-way delay added to every outbound user-data datagram
+  double jitter_ms = 0.0;   // + uniform [0, jitter] (datagrams may reorder when jitter > 0)
+  double drop = 0.0;        // probability in [0, 1] of dropping an outbound user-data datagram
+  std::uint64_t seed = 1;   // RNG seed: same seed, same drop pattern for the same traffic
+  bool enabled() const { return delay_ms > 0.0 || jitter_ms > 0.0 || drop > 0.0; }
+  // "delay=50,jitter=10,drop=0.2,seed=7" (ms, ms, probability). Empty: disabled.
+  // Throws std::invalid_argument with a message naming the bad item.
+  static FaultConfig parse(const std::string& text);
+  std::string to_string() const;
+};
+
+// Counters of what the transport did, for logs and tests.
+struct FaultStats {
+  std::uint64_t datagrams_seen = 0;
+  std::uint64_t datagrams_dropped = 0;
+  std::uint64_t datagrams_delayed = 0;
+};
+
+// A transport descriptor to put in DomainParticipantQos::transport().user_transports
+// (with use_builtin_transports = false). `low` is the UDPv4 transport it wraps.
+// Only user-data traffic is faulted; discovery (metatraffic) ports pass untouched
+// so that a 50 % drop test still discovers its peers. `stats` (optional) is
+// updated by the transport's threads.
+std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> make_fault_transport(
+    const FaultConfig& config, std::shared_ptr<eprosima::fastdds::rtps::UDPv4TransportDescriptor> low,
+    std::shared_ptr<FaultStats> stats = nullptr);
+
+}  // namespace swarm::dds
