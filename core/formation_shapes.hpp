@@ -1,6 +1,6 @@
 #pragma once
 // Named formation shapes: the desired distance set for N vehicles, and a check
-// that a distance set is realisable in the plane.
+// that a distance set is realisable in the plane. Pure geometry, no I/O.
 #include <string>
 #include <vector>
 
@@ -20,12 +20,38 @@ struct ShapeOptions {
   enum class Density { kAuto, kDense, kSparse } density = Density::kAuto;
 };
 
-// Planar points of the shape, in member order, leader (members[0] unless
-// `leader` names another) at the first point. Throws std::invalid_argument
-// for an unknown name or too few members.
+// Planar points of the shape in its own frame (m). Point 0 is the leader's and
+// sits at the origin; the shape trails behind it along -x. The smallest
+// pairwise distance is exactly `spacing`; no two points coincide.
+//   line     points on a straight line, the leader at one end (>= 2 points)
+//   delta    triangular lattice filled row by row behind the leader at the
+//            apex; 3 points are the equilateral triangle (>= 3 points)
+//   grid     square lattice, ceil(sqrt(N)) columns, the last row centred (>= 2)
+//   ring     regular polygon of side `spacing` (>= 3 points)
+//   wedge    V of 90 degrees, the leader at the apex, the others alternating
+//            left arm, right arm, one spacing further out each pair (>= 2)
+//   hexagon  hexagonal lattice: the leader at the centre, then complete rings
+//            of 6, 12, 18 ... points, the last ring filled as a contiguous arc (>= 2)
+// Throws std::invalid_argument for an unknown name (the message lists the
+// known ones), too few points, or a spacing that is not a positive number.
 std::vector<Vec2> shape_points(const std::string& name, std::size_t count, double spacing);
 
-// Formation with edges from the shape's points. The leader keeps its value.
+// Formation with edges from the shape's points. The leader (members[0] unless
+// `leader` names another member) takes point 0, the other members take points
+// 1, 2, ... in their order. The leader keeps its value: a leader that is not a
+// member is left for validate_formation to report. Edges are listed with
+// id_i before id_j in member order; gains and collision_avoidance_distance
+// keep their defaults.
+//   dense:  every pair, at its exact distance.
+//   sparse: every pair at the nearest-neighbour distance (within 1 %), then the
+//           next distance shell as braces (diagonals of the grid, second
+//           neighbours of the triangular lattice and of the ring), then, while
+//           the rigidity matrix has rank below that of the complete framework
+//           (2N-3 unless all points are collinear), the edge that raises the
+//           rank with the least-connected endpoints (shortest first).
+//           A line cannot be infinitesimally rigid; its braces (second
+//           neighbours at exactly 2 spacings) force each triple straight.
+// Throws std::invalid_argument as shape_points does, with the member count.
 Formation make_shape(const std::string& name, const std::vector<VehicleId>& members, VehicleId leader,
                      const ShapeOptions& options = {});
 
@@ -36,8 +62,19 @@ struct RealisabilityReport {
 };
 
 // Can the formation's distances be met by points in the plane (within
-// `tolerance` m)? Dense sets: classical multidimensional scaling (rank of the
-// Gram matrix); sparse sets: stress minimisation from several starts.
+// `tolerance` m)? The vehicles are the members plus any vehicle an edge names.
+// Dense sets (every pair constrained): classical multidimensional scaling (the
+// two largest eigenvalues of the Gram matrix give the start layout; a third
+// eigenvalue that is not ~0 means the distances need more dimensions).
+// Sparse sets: stress minimisation (SMACOF, then Levenberg-Marquardt) from a
+// multidimensional-scaling start on shortest-path distances and from several
+// seeded random starts. Both: realisable iff the best residual <= tolerance.
+// When not realisable, `problem` names the distance that fails: one longer
+// than a path through other constrained pairs (the triangle inequality when
+// the path has two legs), otherwise the distance with the largest error in the
+// best layout found. A self pair, a non-finite or negative distance, or one
+// pair given two different distances is reported as the problem too.
+// Deterministic: the random starts use fixed seeds.
 RealisabilityReport check_planar_realisability(const Formation& formation, double tolerance = 1e-3);
 
 }  // namespace swarm

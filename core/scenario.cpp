@@ -13,8 +13,16 @@
 namespace swarm {
 namespace {
 
+// Error messages are one line (the header's contract, logs and CLI output rely
+// on it); values echoed from the file, e.g. a YAML block scalar, may hold line breaks.
+std::string one_line(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  return text;
+}
+
 [[noreturn]] void fail(const std::string& field, const std::string& what) {
-  throw ScenarioError(field + ": " + what);
+  throw ScenarioError(one_line(field + ": " + what));
 }
 
 std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
@@ -270,7 +278,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(source + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw ScenarioError(source + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + one_line(e.msg));
   }
   try {
     Scenario s;
@@ -431,7 +439,22 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   } catch (const ScenarioError& e) {
     throw ScenarioError(source + ": " + e.what());
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(source + ": " + e.what());
+    throw ScenarioError(source + ": " + one_line(e.what()));
+  }
+}
+
+Formation parse_formation_change(const std::string& text, const std::vector<VehicleId>& vehicles,
+                                 const Formation& previous) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError("formation: not valid YAML: " + e.msg);
+  }
+  try {
+    return parse_formation(node, "formation", vehicles, &previous);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(std::string("formation: ") + e.what());
   }
 }
 

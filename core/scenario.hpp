@@ -65,6 +65,12 @@ struct Scenario {
 Scenario load_scenario(const std::string& path);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source = "<string>");
 
+// A formation given as a YAML mapping (the scenario's `formation:` section,
+// e.g. "{shape: line, spacing: 2}"), applied on top of `previous` (members,
+// leader and gains carry over unless given). Throws ScenarioError.
+Formation parse_formation_change(const std::string& yaml_mapping, const std::vector<VehicleId>& vehicles,
+                                 const Formation& previous);
+
 // Problems with a goal or obstacle set against the world and each other; empty
 // when valid. Shared by the loader, the ground station and the agents.
 std::vector<std::string> validate_goal(const Vec2& goal, const WorldLimits& limits,

@@ -4,9 +4,11 @@
 add_library(swarm_dds STATIC
   participant.cpp
   translators.cpp
+  mission_channel.cpp
+  process_support.cpp
   fault_injection.cpp)
 add_library(swarm::dds ALIAS swarm_dds)
 target_include_directories(swarm_dds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_dds
-  PUBLIC swarm::msgs swarm::scenario swarm::agent_cycle fastrtps fastcdr spdlog::spdlog Threads::Threads
+  PUBLIC swarm::msgs swarm::scenario swarm::agent_cycle fastrtps fastcdr spdlog::spdlog CLI11::CLI11 Threads::Threads
   PRIVATE swarm::warnings)

@@ -25,12 +25,27 @@ struct FaultConfig {
   std::string to_string() const;
 };
 
-// Counters of what the transport did, for logs and tests.
+// Counters of what the transport did, for logs and tests. One "datagram" is
+// one (outbound user-data message, destination locator) pair: what the network
+// would carry as one UDP datagram. Metatraffic is not counted.
 struct FaultStats {
-  std::uint64_t datagrams_seen = 0;
-  std::uint64_t datagrams_dropped = 0;
-  std::uint64_t datagrams_delayed = 0;
+  std::uint64_t datagrams_seen = 0;     // user-data datagrams the fault layer decided on
+  std::uint64_t datagrams_dropped = 0;  // of which silently discarded (drop draw, or delay queue full)
+  std::uint64_t datagrams_delayed = 0;  // of which queued for a later send by the delay thread
+  // The transport threads write the fields under a mutex private to
+  // fault_injection.cpp: while a transport may be running, read through this
+  // consistent copy instead of the fields.
+  FaultStats snapshot() const;
 };
+
+// True when a UDP destination port is a user-data port of the RTPS
+// well-known port formula with default PortParameters (PB 7400, DG 250,
+// PG 2, d0 0, d1 10, d2 1, d3 11): user-data offsets (1, 11 + 2 id) are odd,
+// metatraffic offsets (0, 10 + 2 id) even, and 7400 and 250 are even, so the
+// test is "port >= 7400 and odd". Ports below 7400 (custom locators) are not
+// user data. Pure, for unit tests; the transport uses it to leave discovery
+// untouched.
+bool is_user_traffic_port(std::uint32_t port);
 
 // A transport descriptor to put in DomainParticipantQos::transport().user_transports
 // (with use_builtin_transports = false). `low` is the UDPv4 transport it wraps.

@@ -9,3 +9,12 @@ function(swarm_unit_test name)
 endfunction()
 
 # --- tests (one line per test executable; append, keep sorted by name) ---
+swarm_unit_test(test_potential_field SOURCES test_potential_field.cpp DEPS swarm::potential_field)
+swarm_unit_test(test_nested_saturation SOURCES test_nested_saturation.cpp DEPS swarm::nested_saturation)
+swarm_unit_test(test_altitude_yaw SOURCES test_altitude_yaw.cpp DEPS swarm::altitude_yaw swarm::quadrotor_dynamics)
+swarm_unit_test(test_quadrotor_dynamics SOURCES test_quadrotor_dynamics.cpp DEPS swarm::quadrotor_dynamics)
+swarm_unit_test(test_single_vehicle SOURCES test_single_vehicle.cpp DEPS swarm::agent_cycle swarm::world swarm::formation_controller)
+swarm_unit_test(test_paper_scenario SOURCES test_paper_scenario.cpp DEPS swarm::inprocess_run swarm::scenario swarm::world swarm::formation_metrics)
+swarm_unit_test(test_formation_shapes SOURCES test_formation_shapes.cpp DEPS swarm::formation)
+swarm_unit_test(test_fault_config SOURCES test_fault_config.cpp DEPS swarm::fault_injection_objects)
+swarm_unit_test(test_scenario SOURCES test_scenario.cpp DEPS swarm::scenario)

@@ -1,0 +1,262 @@
+#include "agents/agent_node.hpp"
+
+#include <chrono>
+#include <sstream>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "dds/translators.hpp"
+#include "swarm_msgs/topics.hpp"
+
+namespace swarm {
+
+std::vector<VehicleId> parse_id_list(const std::string& text) {
+  std::vector<VehicleId> ids;
+  std::stringstream ss(text);
+  std::string part;
+  auto number = [&](const std::string& s) {
+    std::size_t used = 0;
+    long v = -1;
+    try { v = std::stol(s, &used); } catch (...) { used = 0; }
+    if (used != s.size() || v < 1 || v > 1000000) throw std::invalid_argument("bad vehicle id '" + s + "' in '" + text + "'");
+    return static_cast<VehicleId>(v);
+  };
+  while (std::getline(ss, part, ',')) {
+    if (part.empty()) continue;
+    const auto dash = part.find('-');
+    if (dash == std::string::npos) {
+      ids.push_back(number(part));
+    } else {
+      const VehicleId lo = number(part.substr(0, dash)), hi = number(part.substr(dash + 1));
+      if (hi < lo) throw std::invalid_argument("empty id range '" + part + "'");
+      for (VehicleId id = lo; id <= hi; ++id) ids.push_back(id);
+    }
+  }
+  if (ids.empty()) throw std::invalid_argument("no vehicle ids in '" + text + "'");
+  return ids;
+}
+
+AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, const dds::ParticipantOptions& dds_options)
+    : scenario_(scenario),
+      options_(options),
+      rate_hz_(options.rate_hz > 0 ? options.rate_hz : scenario.agent.rate_hz),
+      input_timeout_s_(options.input_timeout_s > 0 ? options.input_timeout_s : scenario.agent.input_timeout_s) {
+  const auto known = scenario_.vehicle_ids();
+  for (VehicleId id : options_.ids)
+    if (std::find(known.begin(), known.end(), id) == known.end())
+      throw std::invalid_argument("vehicle " + std::to_string(id) + " is not in scenario '" + scenario_.name + "'");
+  participant_ = std::make_unique<dds::Participant>(dds_options);
+  status_writer_ = std::make_unique<dds::Writer<msg::AgentStatus, msg::AgentStatusPubSubType>>(
+      *participant_, msg::kTopicAgentStatus, msg::kQosStreamWriter);
+  agents_.resize(options_.ids.size());
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    agents_[i].id = options_.ids[i];
+    agents_[i].writer = std::make_unique<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>>(
+        *participant_, msg::command_topic_name(agents_[i].id), msg::kQosStreamWriter);
+  }
+  mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, known, scenario_.world.limits,
+                                                             [this] { mission_dirty_.store(true); state_cv_.notify_all(); });
+  state_reader_ = std::make_unique<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>>(
+      *participant_, msg::kTopicSwarmState, msg::kQosStreamReader,
+      [this](const msg::SwarmState& s, const dds::fdds::SampleInfo&) { on_state(s); });
+}
+
+AgentNode::~AgentNode() {
+  state_reader_.reset();
+  mission_listener_.reset();
+}
+
+void AgentNode::on_state(const msg::SwarmState& s) {
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    latest_state_ = s;
+    has_state_ = true;
+    ++state_serial_;
+  }
+  state_cv_.notify_all();
+}
+
+void AgentNode::refresh_mission() {
+  if (!mission_dirty_.exchange(false)) return;
+  const Mission m = mission_listener_->mission();
+  const dds::MissionRevisions r = mission_listener_->revisions();
+  if (r.formation != mission_revisions_.formation) {
+    for (auto& a : agents_) a.formation = local_formation(m.formation, a.id);
+    spdlog::info("formation '{}' revision {} (leader {}, {} edges)", m.formation.name, r.formation, m.formation.leader,
+                 m.formation.edges.size());
+  }
+  if (r.goal != mission_revisions_.goal) {
+    if (m.goal) spdlog::info("goal ({:.2f}, {:.2f}) revision {}", m.goal->x(), m.goal->y(), r.goal);
+    else spdlog::info("goal cleared, revision {}", r.goal);
+  }
+  if (r.obstacles != mission_revisions_.obstacles)
+    spdlog::info("{} obstacles, revision {}", m.obstacles.size(), r.obstacles);
+  mission_ = m;
+  mission_revisions_ = r;
+}
+
+void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<VehicleSnapshot>& vehicles,
+                      std::int64_t now_ns) {
+  const AgentCycleResult r = agent_cycle(a.id, vehicles, a.formation, mission_.goal, mission_.obstacles, scenario_.controller);
+  if (!r.self_found) return;  // the simulator does not know this vehicle (yet)
+  if (a.holding) {
+    spdlog::info("t={:.2f} inputs fresh again: resuming control", s.sim_time());
+    a.holding = false;
+  }
+  msg::ControlCommand& c = a.last_command;
+  c.vehicle_id(a.id);
+  c.sequence_number(++a.sequence);
+  c.state_tick(s.tick());
+  c.state_wall_stamp_ns(s.wall_stamp_ns());
+  dds::to_msg(r.command, c);
+  a.writer->write(c);
+  a.has_command = true;
+  const double period = a.last_cycle_ns > 0 ? static_cast<double>(now_ns - a.last_cycle_ns) * 1e-9 : 0.0;
+  a.last_cycle_ns = now_ns;
+  if (options_.status_every > 0 && a.cycles++ % static_cast<std::uint64_t>(options_.status_every) == 0) {
+    msg::AgentStatus st;
+    st.vehicle_id(a.id);
+    st.state_tick(s.tick());
+    st.sim_time(s.sim_time());
+    st.force(dds::to_msg(r.forces.total));
+    st.formation_force(dds::to_msg(Vec2(r.forces.formation + r.forces.avoidance)));
+    st.goal_force(dds::to_msg(r.forces.goal));
+    st.obstacle_force(dds::to_msg(r.forces.obstacle));
+    st.thrust(r.command.thrust);
+    st.tau_theta(r.command.tau_theta);
+    st.tau_phi(r.command.tau_phi);
+    st.tau_psi(r.command.tau_psi);
+    std::vector<msg::FormationEdge> errors;
+    for (const auto& e : r.forces.errors) {
+      if (errors.size() >= 64) break;
+      msg::FormationEdge m;
+      m.id_i(a.id);
+      m.id_j(e.neighbour);
+      m.distance(e.error);
+      errors.push_back(m);
+    }
+    st.formation_errors(errors);
+    st.loop_period(period);
+    st.overruns(a.overruns);
+    st.state_age(static_cast<double>(now_ns - s.wall_stamp_ns()) * 1e-9);
+    st.neighbours_lost(r.neighbours_lost);
+    st.samples_rejected(mission_listener_->rejected());
+    st.failsafe_hold(false);
+    status_writer_->write(st);
+  }
+}
+
+void AgentNode::publish_hold_status(Agent& a, std::int64_t now_ns) {
+  if (!a.holding) {
+    spdlog::warn("t={:.2f} no fresh swarm state for {} s: not commanding (the simulator's failsafe holds the vehicle)",
+                 sim_time_, input_timeout_s_);
+    a.holding = true;
+  }
+  msg::AgentStatus st;
+  st.vehicle_id(a.id);
+  st.sim_time(sim_time_);
+  st.overruns(a.overruns);
+  st.failsafe_hold(true);
+  st.samples_rejected(mission_listener_->rejected());
+  st.state_age(has_state_ ? static_cast<double>(now_ns - latest_state_.wall_stamp_ns()) * 1e-9 : -1.0);
+  status_writer_->write(st);
+}
+
+void AgentNode::run_lockstep_step(const std::atomic<bool>& stop) {
+  msg::SwarmState s;
+  {
+    std::unique_lock<std::mutex> lock(state_mutex_);
+    state_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return state_serial_ != handled_serial_ || stop.load(); });
+    if (state_serial_ == handled_serial_) return;
+    handled_serial_ = state_serial_;
+    s = latest_state_;
+  }
+  if (s.world_epoch() != epoch_) {
+    if (epoch_ != 0) spdlog::warn("simulator restarted (new world epoch): following the new run");
+    epoch_ = s.world_epoch();
+    handled_any_ = false;
+  }
+  const std::int64_t now = dds::wall_clock_ns();
+  if (handled_any_ && s.tick() == handled_tick_) {
+    // Retransmitted tick: our answer may have been lost; send it again.
+    for (auto& a : agents_)
+      if (a.has_command && a.last_command.state_tick() == s.tick()) a.writer->write(a.last_command);
+    return;
+  }
+  if (handled_any_ && s.tick() < handled_tick_) return;  // stale sample
+  const dds::MissionRevisions wanted{s.formation_revision(), s.goal_revision(), s.obstacles_revision()};
+  if (!mission_listener_->revisions().covers(wanted) && !mission_listener_->wait_for(wanted, options_.mission_wait_s))
+    spdlog::warn("tick {}: mission revisions {}/{}/{} not received in {} s; using what we have", s.tick(),
+                 wanted.formation, wanted.goal, wanted.obstacles, options_.mission_wait_s);
+  mission_dirty_.store(true);
+  refresh_mission();
+  const auto vehicles = dds::snapshots_from_msg(s);
+  for (auto& a : agents_) cycle(a, s, vehicles, now);
+  handled_tick_ = s.tick();
+  handled_any_ = true;
+  sim_time_ = s.sim_time();
+}
+
+void AgentNode::run_realtime_cycle(std::int64_t now_ns) {
+  msg::SwarmState s;
+  bool have;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    have = has_state_;
+    if (have) s = latest_state_;
+  }
+  refresh_mission();
+  const bool fresh = have && static_cast<double>(now_ns - s.wall_stamp_ns()) * 1e-9 <= input_timeout_s_;
+  if (!fresh) {
+    if (have) for (auto& a : agents_) publish_hold_status(a, now_ns);
+    return;
+  }
+  if (s.world_epoch() != epoch_) {
+    if (epoch_ != 0) spdlog::warn("simulator restarted (new world epoch)");
+    epoch_ = s.world_epoch();
+  }
+  sim_time_ = s.sim_time();
+  const auto vehicles = dds::snapshots_from_msg(s);
+  for (auto& a : agents_) cycle(a, s, vehicles, now_ns);
+}
+
+int AgentNode::run(const std::atomic<bool>& stop) {
+  std::string ids;
+  for (const auto& a : agents_) ids += (ids.empty() ? "" : ",") + std::to_string(a.id);
+  spdlog::info("agent(s) {} of scenario '{}': {} Hz, input timeout {} s", ids, scenario_.name, rate_hz_, input_timeout_s_);
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz_));
+  auto deadline = Clock::now() + period;
+  while (!stop.load()) {
+    if (options_.duration_s > 0 && sim_time_ >= options_.duration_s) break;
+    bool lockstep;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      lockstep = has_state_ && latest_state_.lockstep();
+    }
+    if (lockstep || !has_state_) {
+      run_lockstep_step(stop);  // also waits for the first state
+      deadline = Clock::now() + period;
+      continue;
+    }
+    // Realtime: absolute deadlines, so the loop does not drift; a missed
+    // deadline counts an overrun and the schedule skips ahead rather than bursting.
+    std::this_thread::sleep_until(deadline);
+    const auto now = Clock::now();
+    if (now - deadline > period) {
+      const auto missed = (now - deadline) / period;
+      for (auto& a : agents_) a.overruns += static_cast<std::uint64_t>(missed);
+      deadline += missed * period;
+    }
+    deadline += period;
+    run_realtime_cycle(dds::wall_clock_ns());
+  }
+  std::uint64_t overruns = 0;
+  for (const auto& a : agents_) overruns += a.overruns;
+  spdlog::info("stopping at t={:.2f} s; {} overruns, {} mission samples rejected", sim_time_, overruns,
+               mission_listener_->rejected());
+  return 0;
+}
+
+}  // namespace swarm

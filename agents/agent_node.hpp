@@ -1,0 +1,90 @@
+#pragma once
+// The agent process's node: one or more agents (one per vehicle id) sharing a
+// participant. Each agent keeps its own state (formation view, sequence
+// numbers, loop statistics) and its own command topic; one scheduler thread
+// runs every agent's cycle at its deadline (realtime) or once per tick
+// (lockstep). The law itself is core/agent_cycle.
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/agent_cycle.hpp"
+#include "core/scenario.hpp"
+#include "dds/mission_channel.hpp"
+#include "dds/participant.hpp"
+#include "swarm_msgs/swarmPubSubTypes.h"
+
+namespace swarm {
+
+// "3", "1-25", "1,2,5-7" -> ids. Throws std::invalid_argument naming the bad part.
+std::vector<VehicleId> parse_id_list(const std::string& text);
+
+struct AgentOptions {
+  std::vector<VehicleId> ids;
+  double rate_hz = 0.0;           // 0: the scenario's agent.rate_hz
+  double input_timeout_s = 0.0;   // 0: the scenario's agent.input_timeout_s
+  double duration_s = 0.0;        // sim s seen in swarm/state; 0: until stopped
+  int status_every = 1;           // publish AgentStatus every n-th cycle
+  double mission_wait_s = 2.0;    // lockstep: wall s to wait for the tick's mission revisions
+};
+
+class AgentNode {
+ public:
+  AgentNode(const Scenario& scenario, const AgentOptions& options, const dds::ParticipantOptions& dds_options);
+  ~AgentNode();
+  int run(const std::atomic<bool>& stop);
+
+ private:
+  struct Agent {
+    VehicleId id = 0;
+    LocalFormation formation;
+    std::unique_ptr<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>> writer;
+    msg::ControlCommand last_command;
+    bool has_command = false;
+    std::uint64_t sequence = 0;
+    std::uint64_t cycles = 0;
+    std::uint64_t overruns = 0;
+    std::int64_t last_cycle_ns = 0;
+    bool holding = false;  // inputs stale: not commanding, the simulator's failsafe flies
+  };
+
+  void on_state(const msg::SwarmState& state);
+  void refresh_mission();
+  void cycle(Agent& agent, const msg::SwarmState& state, const std::vector<VehicleSnapshot>& vehicles,
+             std::int64_t now_ns);
+  void publish_hold_status(Agent& agent, std::int64_t now_ns);
+  void run_lockstep_step(const std::atomic<bool>& stop);
+  void run_realtime_cycle(std::int64_t now_ns);
+
+  const Scenario scenario_;
+  const AgentOptions options_;
+  const double rate_hz_;
+  const double input_timeout_s_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::vector<Agent> agents_;
+  std::unique_ptr<dds::Writer<msg::AgentStatus, msg::AgentStatusPubSubType>> status_writer_;
+  std::unique_ptr<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>> state_reader_;
+  std::unique_ptr<dds::MissionListener> mission_listener_;
+
+  Mission mission_;  // the loop thread's copy
+  dds::MissionRevisions mission_revisions_;
+  std::atomic<bool> mission_dirty_{true};
+
+  std::mutex state_mutex_;
+  std::condition_variable state_cv_;
+  msg::SwarmState latest_state_;
+  bool has_state_ = false;
+  std::uint64_t state_serial_ = 0;   // +1 per received sample (retransmits included)
+
+  std::uint64_t handled_serial_ = 0;
+  std::uint64_t handled_tick_ = 0;
+  bool handled_any_ = false;
+  std::uint32_t epoch_ = 0;
+  double sim_time_ = 0.0;
+};
+
+}  // namespace swarm

@@ -1,0 +1,52 @@
+// agent: formation control for one vehicle (or several with --ids) over DDS.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "agents/agent_node.hpp"
+#include "dds/process_support.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"agent: runs the paper's formation control for a vehicle. Each cycle it takes the latest swarm/state, "
+               "computes the potential-field force (eq. 26), nested-saturation pitch and roll (49), (57) and PD altitude "
+               "and yaw (27), (28), and publishes the command on swarm/vehicle_<id>/command."};
+  std::string scenario_path, id_text;
+  unsigned id = 0;
+  swarm::AgentOptions options;
+  swarm::dds::CommonFlags common;
+  app.add_option("scenario", scenario_path, "scenario YAML file (controller parameters, world limits, vehicle ids)")->required();
+  auto* id_opt = app.add_option("--id", id, "the vehicle this agent flies")->check(CLI::PositiveNumber);
+  app.add_option("--ids", id_text, "host several agents in this process, e.g. 1-25 or 1,3,5-7")->excludes(id_opt);
+  app.add_option("--rate", options.rate_hz, "control rate, Hz (default: the scenario's agent.rate_hz)")->check(CLI::PositiveNumber);
+  app.add_option("--input-timeout", options.input_timeout_s, "s; older swarm state stops commanding (default: scenario)")->check(CLI::PositiveNumber);
+  app.add_option("--duration", options.duration_s, "stop after this many simulated seconds; 0 = until Ctrl-C")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--status-every", options.status_every, "publish agent status every n-th cycle (0 = never)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  swarm::dds::add_common_flags(app, common);
+  CLI11_PARSE(app, argc, argv);
+  std::string name;
+  try {
+    options.ids = !id_text.empty() ? swarm::parse_id_list(id_text) : std::vector<swarm::VehicleId>{};
+    if (id > 0) options.ids = {id};
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agent: %s\n", e.what());
+    return 2;
+  }
+  if (options.ids.empty()) {
+    std::fprintf(stderr, "agent: give --id N or --ids LIST (see --help)\n");
+    return 2;
+  }
+  name = options.ids.size() == 1 ? "agent-" + std::to_string(options.ids.front())
+                                 : "agents-" + std::to_string(options.ids.front()) + "-" + std::to_string(options.ids.back());
+  swarm::dds::setup_logging(name, common.log_level);
+  try {
+    const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
+    auto& stop = swarm::dds::install_stop_handlers();
+    swarm::AgentNode node(scenario, options, swarm::dds::participant_options(common, name));
+    return node.run(stop);
+  } catch (const swarm::ScenarioError& e) {
+    spdlog::error("bad scenario: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,178 @@
+#pragma once
+// DDS plumbing shared by sim_world, agent and ground_station: a participant
+// with the transport the command line asks for, the embedded QoS profiles of
+// idl/qos_profiles.xml, and small typed writer/reader wrappers. Each process's
+// node class owns one Participant; the Participant owns and deletes every
+// entity it created (the Fast DDS hello_world pattern).
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "dds/fault_injection.hpp"
+
+namespace swarm::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// How a participant reaches its peers.
+enum class Transport {
+  kShm,          // shared memory only: one host, fastest; no network traffic at all
+  kUdpLoopback,  // UDPv4 on 127.0.0.1 with unicast discovery: one host, and the
+                 // mode fault injection uses (it needs a socket transport)
+  kLan,          // UDPv4 on all interfaces (+ shared memory), multicast discovery
+                 // plus any --peers: processes across machines or containers
+};
+Transport parse_transport(const std::string& text);  // "shm" | "udp" | "lan"; throws std::invalid_argument
+std::string to_string(Transport transport);
+
+struct ParticipantOptions {
+  int domain_id = 0;               // 0..232 (UDP port formula limit)
+  std::string name = "swarm";      // participant name, shown by DDS tools
+  Transport transport = Transport::kShm;
+  std::vector<std::string> peers;  // kLan: extra unicast initial peers (IPv4 addresses)
+  FaultConfig faults;              // enabled: outbound user data is delayed / dropped
+};
+
+// Options from the environment, for anything not given on the command line:
+// SWARM_DOMAIN, SWARM_TRANSPORT, SWARM_PEERS (comma separated), SWARM_FAULTS.
+ParticipantOptions options_from_environment(ParticipantOptions defaults);
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options);  // throws DdsError
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // Registers the type on first use. PubSubType is a fastddsgen *PubSubType.
+  template <typename PubSubType>
+  fdds::Topic* topic(const std::string& name) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) return it->second;
+    fdds::TypeSupport type(new PubSubType());
+    if (type.register_type(participant_) != ReturnOk()) throw DdsError("cannot register type " + type.get_type_name());
+    return create_topic_locked(name, type.get_type_name());
+  }
+
+  fdds::DataWriter* create_writer(fdds::Topic* topic, const std::string& profile,
+                                  fdds::DataWriterListener* listener = nullptr);
+  fdds::DataReader* create_reader(fdds::Topic* topic, const std::string& profile,
+                                  fdds::DataReaderListener* listener = nullptr);
+  void delete_writer(fdds::DataWriter* writer);
+  void delete_reader(fdds::DataReader* reader);
+
+  const ParticipantOptions& options() const { return options_; }
+  const FaultStats* fault_stats() const { return fault_stats_.get(); }
+  fdds::DomainParticipant* raw() { return participant_; }
+
+ private:
+  static ReturnCode ReturnOk();
+  fdds::Topic* create_topic_locked(const std::string& name, const std::string& type_name);
+
+  ParticipantOptions options_;
+  std::shared_ptr<FaultStats> fault_stats_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+// A DataWriter of T, with a count of matched readers.
+template <typename T, typename PubSubType>
+class Writer : public fdds::DataWriterListener {
+ public:
+  Writer(Participant& participant, const std::string& topic, const std::string& profile)
+      : participant_(participant) {
+    writer_ = participant_.create_writer(participant_.topic<PubSubType>(topic), profile, this);
+  }
+  ~Writer() override { participant_.delete_writer(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  bool write(T& sample) { return writer_->write(&sample); }
+  int matched() const { return matched_.load(); }
+  // Reliable writers: block until every matched reader acknowledged, or timeout.
+  bool wait_for_acknowledgments(double timeout_s) {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout_s)) == ReturnCode::RETCODE_OK;
+  }
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
+    matched_.store(status.current_count);
+  }
+
+ private:
+  Participant& participant_;
+  fdds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_{0};
+};
+
+// A DataReader of T calling `on_sample` for every valid sample, on a Fast DDS
+// listener thread. `on_liveliness` (optional) gets the alive writer count.
+template <typename T, typename PubSubType>
+class Reader : public fdds::DataReaderListener {
+ public:
+  using SampleCallback = std::function<void(const T&, const fdds::SampleInfo&)>;
+  using CountCallback = std::function<void(int)>;
+  Reader(Participant& participant, const std::string& topic, const std::string& profile, SampleCallback on_sample,
+         CountCallback on_liveliness = nullptr)
+      : participant_(participant), on_sample_(std::move(on_sample)), on_liveliness_(std::move(on_liveliness)) {
+    reader_ = participant_.create_reader(participant_.topic<PubSubType>(topic), profile, this);
+  }
+  ~Reader() override { participant_.delete_reader(reader_); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched() const { return matched_.load(); }
+  int alive_writers() const { return alive_.load(); }
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+      if (info.valid_data) on_sample_(sample_, info);
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
+    matched_.store(status.current_count);
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
+    alive_.store(status.alive_count);
+    if (on_liveliness_) on_liveliness_(status.alive_count);
+  }
+
+ private:
+  Participant& participant_;
+  SampleCallback on_sample_;
+  CountCallback on_liveliness_;
+  fdds::DataReader* reader_ = nullptr;
+  T sample_;  // reused: only the listener thread touches it
+  std::atomic<int> matched_{0};
+  std::atomic<int> alive_{0};
+};
+
+// Wall clock in ns (CLOCK_REALTIME), for message stamps.
+std::int64_t wall_clock_ns();
+
+}  // namespace swarm::dds

@@ -1,0 +1,51 @@
+#pragma once
+// Changes the mission of a running swarm from any shell: reads the world
+// (swarm/world_info) and the current mission, validates the change exactly as
+// the scenario loader would, and publishes the next revision.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/mission.hpp"
+#include "dds/mission_channel.hpp"
+#include "dds/participant.hpp"
+#include "swarm_msgs/swarmPubSubTypes.h"
+
+namespace swarm {
+
+struct WorldView {
+  std::string scenario;
+  std::vector<VehicleId> vehicles;
+  WorldLimits limits;
+  bool lockstep = false;
+};
+
+class MissionClient {
+ public:
+  explicit MissionClient(const dds::ParticipantOptions& options);
+  ~MissionClient();
+  // Waits up to `wait_s` for the world and a complete mission; false if either is missing.
+  bool connect(double wait_s);
+  const WorldView& world() const { return world_; }
+  Mission mission() const;
+  // Validates and publishes. Returns the problems (nothing published) or empty.
+  std::vector<std::string> inject(const TimelineEvent& event, double ack_timeout_s = 3.0);
+
+ private:
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::MissionListener> listener_;
+  std::unique_ptr<dds::MissionPublisher> publisher_;
+  std::unique_ptr<dds::Reader<msg::WorldInfo, msg::WorldInfoPubSubType>> info_reader_;
+  mutable std::mutex mutex_;
+  WorldView world_;
+  bool have_world_ = false;
+};
+
+// Parses the words of an injection command ("goal --x 5 --y -1", "obstacle add
+// --id 2 --x 1 --y 0 --radius 0.4", "formation --shape line", "leader --id 2",
+// "clear-goal") into an event, using the current mission for shapes and ids.
+// Throws std::invalid_argument with a message for a malformed command.
+TimelineEvent parse_injection(const std::vector<std::string>& words, const Mission& current);
+std::string injection_help();
+
+}  // namespace swarm

@@ -1,0 +1,213 @@
+#include "ground_station/recorder.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace swarm {
+namespace {
+
+std::string num(double v, int precision = 6) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s << std::setprecision(precision) << v;
+  return s.str();
+}
+
+std::string csv(double v) { return std::isfinite(v) ? num(v, 9) : ""; }
+
+std::ofstream open_csv(const std::string& path, const std::string& header) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  f << header << '\n';
+  return f;
+}
+
+}  // namespace
+
+RunRecorder::RunRecorder(const std::string& directory, const std::vector<VehicleId>& vehicles,
+                         const Formation& formation, double flush_interval_s)
+    : directory_(directory), flush_interval_s_(flush_interval_s) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory_, ec);
+  if (ec) throw std::runtime_error("cannot create run directory " + directory_ + ": " + ec.message());
+  if (vehicles.size() <= 12) {
+    for (std::size_t a = 0; a < vehicles.size(); ++a)
+      for (std::size_t b = a + 1; b < vehicles.size(); ++b) error_columns_.emplace_back(vehicles[a], vehicles[b]);
+  } else {
+    for (const auto& e : formation.edges) error_columns_.emplace_back(std::min(e.id_i, e.id_j), std::max(e.id_i, e.id_j));
+  }
+  states_ = open_csv(directory_ + "/states.csv", "t,id,x,y,z,vx,vy,vz,phi,theta,psi,mode");
+  std::string header = "t";
+  for (const auto& [i, j] : error_columns_) header += ",e_" + std::to_string(i) + "_" + std::to_string(j);
+  header += ",max_error,rms_error,goal_error,min_separation";
+  errors_ = open_csv(directory_ + "/errors.csv", header);
+  status_ = open_csv(directory_ + "/status.csv",
+                     "t,id,fx,fy,thrust,tau_theta,tau_phi,tau_psi,loop_period,state_age,overruns,neighbours_lost,failsafe_hold");
+  events_ = open_csv(directory_ + "/events.csv", "t,kind,vehicle,other,distance,description");
+  mission_ = open_csv(directory_ + "/mission.csv",
+                      "t,item,revision,goal_x,goal_y,obstacle_id,obstacle_x,obstacle_y,obstacle_radius,leader,formation");
+  last_flush_ = std::chrono::steady_clock::now();
+}
+
+RunRecorder::~RunRecorder() {
+  for (auto* f : {&states_, &errors_, &status_, &events_, &mission_}) f->flush();
+}
+
+void RunRecorder::record_states(double t, const std::vector<VehicleSnapshot>& vehicles) {
+  for (const auto& v : vehicles) {
+    const auto& s = v.state;
+    states_ << csv(t) << ',' << v.id << ',' << csv(s.position.x()) << ',' << csv(s.position.y()) << ','
+            << csv(s.position.z()) << ',' << csv(s.velocity.x()) << ',' << csv(s.velocity.y()) << ','
+            << csv(s.velocity.z()) << ',' << csv(s.euler.x()) << ',' << csv(s.euler.y()) << ',' << csv(s.euler.z())
+            << ',' << to_string(v.mode) << '\n';
+  }
+}
+
+void RunRecorder::record_errors(double t, const FormationMetrics& m) {
+  errors_ << csv(t);
+  for (const auto& [i, j] : error_columns_) {
+    errors_ << ',';
+    for (const auto& p : m.pairs)
+      if (std::min(p.id_i, p.id_j) == i && std::max(p.id_i, p.id_j) == j) {
+        errors_ << csv(p.error);
+        break;
+      }
+  }
+  errors_ << ',' << csv(m.max_error) << ',' << csv(m.rms_error) << ',' << csv(m.goal_error) << ','
+          << csv(m.min_separation) << '\n';
+}
+
+void RunRecorder::record_status(double t, VehicleId id, const Vec2& f, double thrust, double tau_theta,
+                                double tau_phi, double tau_psi, double loop_period, double state_age,
+                                std::uint64_t overruns, std::uint32_t neighbours_lost, bool hold) {
+  status_ << csv(t) << ',' << id << ',' << csv(f.x()) << ',' << csv(f.y()) << ',' << csv(thrust) << ','
+          << csv(tau_theta) << ',' << csv(tau_phi) << ',' << csv(tau_psi) << ',' << csv(loop_period) << ','
+          << csv(state_age) << ',' << overruns << ',' << neighbours_lost << ',' << (hold ? 1 : 0) << '\n';
+}
+
+void RunRecorder::record_event(double t, const std::string& kind, VehicleId vehicle, std::uint32_t other,
+                               double distance, const std::string& description) {
+  std::string d = description;
+  for (char& c : d) if (c == ',' || c == '"' || c == '\n') c = ' ';
+  events_ << csv(t) << ',' << kind << ',' << vehicle << ',' << other << ',' << csv(distance) << ',' << d << '\n';
+  events_.flush();
+}
+
+void RunRecorder::record_mission(double t, const Mission& m, bool goal_changed, bool obstacles_changed,
+                                 bool formation_changed) {
+  if (goal_changed) {
+    mission_ << csv(t) << ",goal," << m.goal_revision << ',';
+    if (m.goal) mission_ << csv(m.goal->x()) << ',' << csv(m.goal->y());
+    else mission_ << ',';
+    mission_ << ",,,,,,\n";
+  }
+  if (obstacles_changed) {
+    if (m.obstacles.empty()) mission_ << csv(t) << ",obstacles," << m.obstacles_revision << ",,,,,,,,\n";
+    for (const auto& o : m.obstacles)
+      mission_ << csv(t) << ",obstacle," << m.obstacles_revision << ",,," << o.id << ',' << csv(o.center.x()) << ','
+               << csv(o.center.y()) << ',' << csv(o.radius) << ",,\n";
+  }
+  if (formation_changed) {
+    std::string name = m.formation.name;
+    for (char& c : name) if (c == ',' || c == '\n') c = ' ';
+    mission_ << csv(t) << ",formation," << m.formation_revision << ",,,,,,," << m.formation.leader << ',' << name << '\n';
+  }
+  mission_.flush();
+}
+
+void RunRecorder::flush(const RunSummary& summary) {
+  for (auto* f : {&states_, &errors_, &status_, &events_, &mission_}) f->flush();
+  write_summary(summary, false);
+  last_flush_ = std::chrono::steady_clock::now();
+}
+
+void RunRecorder::flush_if_due(const RunSummary& summary) {
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush_).count() >= flush_interval_s_)
+    flush(summary);
+}
+
+void RunRecorder::write_summary(const RunSummary& s, bool final) {
+  const std::string path = directory_ + (final ? "/summary.json" : "/summary.partial.json");
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw std::runtime_error("cannot write " + tmp);
+    f << summary_json(s);
+  }
+  std::filesystem::rename(tmp, path);  // atomic: a reader never sees half a file
+  if (final) {
+    std::error_code ec;
+    std::filesystem::remove(directory_ + "/summary.partial.json", ec);
+  }
+}
+
+std::string summary_json(const RunSummary& s) {
+  std::ostringstream o;
+  o << "{\n";
+  o << "  \"scenario\": \"" << s.scenario << "\",\n";
+  o << "  \"clock\": \"" << s.clock << "\",\n";
+  o << "  \"end_reason\": \"" << s.end_reason << "\",\n";
+  o << "  \"start_time_s\": " << num(s.start_time) << ",\n";
+  o << "  \"end_time_s\": " << num(s.end_time) << ",\n";
+  o << "  \"state_samples\": " << s.state_samples << ",\n";
+  o << "  \"state_ticks_missed\": " << s.state_ticks_missed << ",\n";
+  o << "  \"status_samples\": " << s.status_samples << ",\n";
+  o << "  \"settled\": " << (s.settled ? "true" : "false") << ",\n";
+  o << "  \"settled_at_s\": " << (s.settled ? num(s.settled_at) : "null") << ",\n";
+  o << "  \"settle_time_0.1_s\": " << num(s.settle_time_01) << ",\n";
+  o << "  \"settle_time_0.05_s\": " << num(s.settle_time_005) << ",\n";
+  o << "  \"max_pair_error_m\": " << num(s.final_metrics.max_error) << ",\n";
+  o << "  \"rms_pair_error_m\": " << num(s.final_metrics.rms_error) << ",\n";
+  o << "  \"goal_error_m\": " << num(s.final_metrics.goal_error) << ",\n";
+  o << "  \"min_pair_separation_m\": " << num(s.min_separation) << ",\n";
+  o << "  \"min_obstacle_clearance_m\": " << (s.min_obstacle_clearance < 1e8 ? num(s.min_obstacle_clearance) : "null") << ",\n";
+  o << "  \"collisions\": " << s.collisions << ",\n";
+  o << "  \"failsafe_events\": " << s.failsafe_events << ",\n";
+  o << "  \"goal\": " << (s.final_goal ? "[" + num(s.final_goal->x()) + ", " + num(s.final_goal->y()) + "]" : "null") << ",\n";
+  o << "  \"pairs\": [";
+  for (std::size_t i = 0; i < s.final_metrics.pairs.size(); ++i) {
+    const auto& p = s.final_metrics.pairs[i];
+    o << (i ? ", " : "") << "{\"i\": " << p.id_i << ", \"j\": " << p.id_j << ", \"desired_m\": " << num(p.desired)
+      << ", \"distance_m\": " << num(p.distance) << ", \"error_m\": " << num(p.error) << "}";
+  }
+  o << "],\n  \"final_positions\": {";
+  for (std::size_t i = 0; i < s.final_positions.size(); ++i) {
+    const auto& [id, p] = s.final_positions[i];
+    o << (i ? ", " : "") << "\"" << id << "\": [" << num(p.x()) << ", " << num(p.y()) << ", " << num(p.z()) << "]";
+  }
+  o << "}\n}\n";
+  return o.str();
+}
+
+std::string summary_table(const RunSummary& s) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(4);
+  o << "---------------------------------------------------------------\n";
+  o << " run summary: " << s.scenario << " (" << s.clock << "), ended: " << s.end_reason << "\n";
+  o << "---------------------------------------------------------------\n";
+  o << " simulated time          " << std::setw(10) << s.end_time << " s\n";
+  o << " pair          desired    distance    error (L_d - L)\n";
+  for (const auto& p : s.final_metrics.pairs)
+    o << " " << std::setw(3) << p.id_i << " - " << std::setw(3) << p.id_j << "   " << std::setw(8) << p.desired << "  "
+      << std::setw(10) << p.distance << "  " << std::setw(10) << p.error << "\n";
+  o << " max |pair error|        " << std::setw(10) << s.final_metrics.max_error << " m\n";
+  o << " rms pair error          " << std::setw(10) << s.final_metrics.rms_error << " m\n";
+  if (s.final_goal)
+    o << " leader goal error       " << std::setw(10) << s.final_metrics.goal_error << " m  (goal " << s.final_goal->x()
+      << ", " << s.final_goal->y() << ")\n";
+  o << " min pair separation     " << std::setw(10) << s.min_separation << " m\n";
+  if (s.min_obstacle_clearance < 1e8) o << " min obstacle clearance  " << std::setw(10) << s.min_obstacle_clearance << " m\n";
+  o << " settle time (0.10 m)    " << std::setw(10) << s.settle_time_01 << " s\n";
+  o << " settle time (0.05 m)    " << std::setw(10) << s.settle_time_005 << " s\n";
+  o << " settled (tol + hold)    " << std::setw(10) << (s.settled ? "yes" : "no");
+  if (s.settled) o << "  at " << s.settled_at << " s";
+  o << "\n collisions              " << std::setw(10) << s.collisions << "\n";
+  o << " state samples / missed  " << std::setw(10) << s.state_samples << " / " << s.state_ticks_missed << "\n";
+  o << "---------------------------------------------------------------\n";
+  return o.str();
+}
+
+}  // namespace swarm

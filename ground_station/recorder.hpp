@@ -1,0 +1,78 @@
+#pragma once
+// Writes a run directory other tools can load (DDS-free):
+//   states.csv   t,id,x,y,z,vx,vy,vz,phi,theta,psi,mode          one row per vehicle per state
+//   errors.csv   t,e_I_J...,max_error,rms_error,goal_error,min_separation
+//   status.csv   t,id,fx,fy,thrust,tau_theta,tau_phi,tau_psi,loop_period,state_age,overruns,neighbours_lost,failsafe_hold
+//   events.csv   t,kind,vehicle,other,distance,description
+//   mission.csv  t,item,revision,goal_x,goal_y,obstacle_id,obstacle_x,obstacle_y,obstacle_radius,leader,formation
+//   summary.json the metrics of the run (written at the end, and every flush as summary.partial.json)
+// t is simulated seconds. Files are flushed at least once per `flush_interval_s` wall seconds.
+#include <chrono>
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/agent_cycle.hpp"
+#include "core/formation_metrics.hpp"
+#include "core/mission.hpp"
+
+namespace swarm {
+
+struct RunSummary {
+  std::string scenario;
+  std::string clock;
+  double start_time = 0, end_time = 0;     // sim s
+  std::uint64_t state_samples = 0;
+  std::uint64_t state_ticks_missed = 0;    // gaps in the tick sequence seen by the recorder
+  std::uint64_t status_samples = 0;
+  std::uint64_t collisions = 0;
+  std::uint64_t failsafe_events = 0;
+  bool settled = false;
+  double settled_at = -1;                  // sim s, when the detector first said settled
+  double settle_time_01 = -1;              // last time max pair error > 0.1 m
+  double settle_time_005 = -1;             // last time max pair error > 0.05 m
+  double min_separation = 1e9;             // m, over the run
+  double min_obstacle_clearance = 1e9;     // m, over the run (1e9: no obstacle)
+  FormationMetrics final_metrics;
+  std::optional<Vec2> final_goal;
+  std::vector<std::pair<VehicleId, Eigen::Vector3d>> final_positions;
+  std::string end_reason;
+};
+
+class RunRecorder {
+ public:
+  // Creates `directory` (and parents). `vehicles` fixes the errors.csv columns:
+  // every pair for up to 12 vehicles, else the initial formation's edges.
+  RunRecorder(const std::string& directory, const std::vector<VehicleId>& vehicles, const Formation& initial_formation,
+              double flush_interval_s = 1.0);
+  ~RunRecorder();
+
+  const std::string& directory() const { return directory_; }
+  void record_states(double t, const std::vector<VehicleSnapshot>& vehicles);
+  void record_errors(double t, const FormationMetrics& metrics);
+  void record_status(double t, VehicleId id, const Vec2& force, double thrust, double tau_theta, double tau_phi,
+                     double tau_psi, double loop_period, double state_age, std::uint64_t overruns,
+                     std::uint32_t neighbours_lost, bool failsafe_hold);
+  void record_event(double t, const std::string& kind, VehicleId vehicle, std::uint32_t other, double distance,
+                    const std::string& description);
+  void record_mission(double t, const Mission& mission, bool goal_changed, bool obstacles_changed, bool formation_changed);
+  void write_summary(const RunSummary& summary, bool final);
+  void flush_if_due(const RunSummary& summary);
+  void flush(const RunSummary& summary);
+
+ private:
+  std::string directory_;
+  std::vector<std::pair<VehicleId, VehicleId>> error_columns_;
+  std::ofstream states_, errors_, status_, events_, mission_;
+  std::chrono::steady_clock::time_point last_flush_;
+  double flush_interval_s_;
+};
+
+std::string summary_json(const RunSummary& s);
+std::string summary_table(const RunSummary& s);
+
+}  // namespace swarm

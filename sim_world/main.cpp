@@ -1,0 +1,46 @@
+// sim_world: integrates every vehicle of a scenario and publishes their states over DDS.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "dds/process_support.hpp"
+#include "sim_world/sim_world_node.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sim_world: the world simulator. Integrates every vehicle's quadrotor dynamics (eqs. 2-7, RK4) at the "
+               "physics rate, publishes swarm/state at the state rate, applies each vehicle's latest command from "
+               "swarm/vehicle_<id>/command (zero-order hold, failsafe on timeout) and reports collisions."};
+  std::string scenario_path;
+  std::string clock = "realtime";
+  swarm::SimOptions options;
+  swarm::dds::CommonFlags common;
+  app.add_option("scenario", scenario_path, "scenario YAML file (e.g. deploy/scenarios/paper_delta.yaml)")->required();
+  app.add_option("--clock", clock,
+                 "realtime: paced to the wall clock; lockstep: tick k advances only when every live agent's command "
+                 "for tick k arrived (deterministic, as fast as the machine allows)")
+      ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
+  app.add_option("--duration", options.duration_s, "simulated seconds to run; 0 = until Ctrl-C")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--start-timeout", options.start_timeout_s, "wall seconds to wait for all agents before tick 0")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--min-state-readers", options.min_state_readers, "also wait for this many swarm/state readers (agent processes + recorders)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--answer-timeout", options.answer_timeout_s, "lockstep: wall seconds an agent may take to answer a tick before it is declared lost")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--realtime-factor", options.realtime_factor, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--progress", options.progress_interval_s, "simulated seconds between progress lines")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--stats", options.stats_path, "write run statistics (rates, latency percentiles) to this JSON file");
+  swarm::dds::add_common_flags(app, common);
+  CLI11_PARSE(app, argc, argv);
+  swarm::dds::setup_logging("sim_world", common.log_level);
+  options.clock = clock == "lockstep" ? swarm::ClockMode::kLockstep : swarm::ClockMode::kRealtime;
+  try {
+    const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
+    auto& stop = swarm::dds::install_stop_handlers();
+    swarm::SimWorldNode node(scenario, options, swarm::dds::participant_options(common, "sim_world"));
+    return node.run(stop);
+  } catch (const swarm::ScenarioError& e) {
+    spdlog::error("bad scenario: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

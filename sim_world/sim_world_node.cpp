@@ -1,0 +1,340 @@
+#include "sim_world/sim_world_node.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "dds/translators.hpp"
+#include "swarm_msgs/topics.hpp"
+
+namespace swarm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double percentile(std::vector<float> v, double p) {
+  if (v.empty()) return std::nan("");
+  const auto k = static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
+                           const dds::ParticipantOptions& dds_options)
+    : scenario_(scenario), options_(options) {
+  std::vector<std::pair<VehicleId, QuadState>> initial;
+  for (const auto& v : scenario_.vehicles) initial.emplace_back(v.id, v.initial);
+  world_ = make_world(initial, scenario_.world);
+  mission_ = mission_from_scenario(scenario_);
+  world_.obstacles = mission_.obstacles;
+  epoch_ = std::random_device{}();
+  for (const auto& v : scenario_.vehicles) commands_[v.id] = CommandSlot{};
+
+  participant_ = std::make_unique<dds::Participant>(dds_options);
+  state_writer_ = std::make_unique<dds::Writer<msg::SwarmState, msg::SwarmStatePubSubType>>(
+      *participant_, msg::kTopicSwarmState, msg::kQosStreamWriter);
+  event_writer_ = std::make_unique<dds::Writer<msg::WorldEvent, msg::WorldEventPubSubType>>(
+      *participant_, msg::kTopicWorldEvent, msg::kQosEventWriter);
+  info_writer_ = std::make_unique<dds::Writer<msg::WorldInfo, msg::WorldInfoPubSubType>>(
+      *participant_, msg::kTopicWorldInfo, msg::kQosMissionWriter);
+  {
+    msg::WorldInfo info;
+    info.scenario(scenario_.name.substr(0, 64));
+    info.world_epoch(epoch_);
+    info.vehicle_ids(scenario_.vehicle_ids());
+    const auto& l = scenario_.world.limits;
+    info.x_min(l.x_min); info.x_max(l.x_max); info.y_min(l.y_min); info.y_max(l.y_max); info.z_min(l.z_min); info.z_max(l.z_max);
+    info.physics_rate_hz(scenario_.world.physics_rate_hz);
+    info.state_rate_hz(scenario_.world.state_rate_hz);
+    info.command_timeout(scenario_.world.command_timeout_s);
+    info.lockstep(options_.clock == ClockMode::kLockstep);
+    info_writer_->write(info);
+  }
+  for (const auto& v : scenario_.vehicles) {
+    command_readers_.push_back(std::make_unique<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>>(
+        *participant_, msg::command_topic_name(v.id), msg::kQosStreamReader,
+        [this](const msg::ControlCommand& c, const dds::fdds::SampleInfo&) { on_command(c); },
+        [this](int) { commands_cv_.notify_all(); }));
+  }
+  mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, scenario_.vehicle_ids(),
+                                                             scenario_.world.limits);
+  mission_publisher_ = std::make_unique<dds::MissionPublisher>(*participant_);
+  mission_publisher_->publish(mission_);
+}
+
+SimWorldNode::~SimWorldNode() {
+  // Readers first: their callbacks touch members declared after them.
+  command_readers_.clear();
+  mission_listener_.reset();
+}
+
+void SimWorldNode::on_command(const msg::ControlCommand& c) {
+  const std::int64_t now = dds::wall_clock_ns();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = commands_.find(c.vehicle_id());
+    if (it == commands_.end()) return;  // not one of ours
+    CommandSlot& slot = it->second;
+    // Newest answer wins; a late duplicate of an older tick is ignored.
+    if (slot.has_command && c.state_tick() < slot.latest.state_tick()) return;
+    slot.latest = c;
+    slot.has_command = true;
+    ++slot.received;
+    if (slot.lost && c.state_tick() == current_tick_.load()) {
+      slot.lost = false;
+      spdlog::info("agent {} answered again: rejoined", c.vehicle_id());
+    }
+    if (latencies_ms_.size() < 2'000'000 && c.state_wall_stamp_ns() > 0)
+      latencies_ms_.push_back(static_cast<float>(static_cast<double>(now - c.state_wall_stamp_ns()) * 1e-6));
+  }
+  commands_cv_.notify_all();
+}
+
+bool SimWorldNode::wait_for_start(const std::atomic<bool>& stop) {
+  const auto start = Clock::now();
+  auto ready = [&] {
+    for (const auto& r : command_readers_)
+      if (r->matched() == 0) return false;
+    return state_writer_->matched() >= options_.min_state_readers;
+  };
+  double next_note = 2.0;
+  while (!stop.load()) {
+    if (ready()) {
+      spdlog::info("all {} agents matched, {} state readers: starting", command_readers_.size(), state_writer_->matched());
+      return true;
+    }
+    const double waited = seconds_since(start);
+    if (waited > options_.start_timeout_s) {
+      int missing = 0;
+      for (const auto& r : command_readers_) missing += r->matched() == 0 ? 1 : 0;
+      spdlog::warn("start timeout ({} s): {} of {} agents missing, {} state readers; starting anyway",
+                   options_.start_timeout_s, missing, command_readers_.size(), state_writer_->matched());
+      return true;
+    }
+    if (waited > next_note) {
+      spdlog::info("waiting for agents ({:.0f} s)...", waited);
+      next_note += 5.0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+void SimWorldNode::sync_mission() {
+  bool changed = false;
+  const Mission received = mission_listener_->mission();
+  if (received.formation_revision > mission_.formation_revision) {
+    mission_.formation = received.formation;
+    mission_.formation_revision = received.formation_revision;
+    changed = true;
+  }
+  if (received.goal_revision > mission_.goal_revision) {
+    mission_.goal = received.goal;
+    mission_.goal_revision = received.goal_revision;
+    changed = true;
+  }
+  if (received.obstacles_revision > mission_.obstacles_revision) {
+    mission_.obstacles = received.obstacles;
+    mission_.obstacles_revision = received.obstacles_revision;
+    changed = true;
+  }
+  while (next_timeline_event_ < scenario_.timeline.size() &&
+         scenario_.timeline[next_timeline_event_].time <= world_.time + 1e-9) {
+    const auto& event = scenario_.timeline[next_timeline_event_++];
+    const auto problems = apply_event(mission_, event, scenario_.world.limits, scenario_.vehicle_ids());
+    if (problems.empty()) {
+      spdlog::info("t={:.2f} timeline: {}", world_.time, describe(event));
+      changed = true;
+    } else {
+      spdlog::warn("t={:.2f} timeline event rejected ({}): {}", world_.time, describe(event), problems.front());
+    }
+  }
+  if (changed) {
+    world_.obstacles = mission_.obstacles;
+    mission_publisher_->publish(mission_);  // keeper: late joiners get the newest revision from us
+  }
+}
+
+void SimWorldNode::publish_state() {
+  state_msg_.tick(world_.tick);
+  state_msg_.sim_time(world_.time);
+  state_msg_.lockstep(options_.clock == ClockMode::kLockstep);
+  state_msg_.world_epoch(epoch_);
+  state_msg_.formation_revision(mission_.formation_revision);
+  state_msg_.goal_revision(mission_.goal_revision);
+  state_msg_.obstacles_revision(mission_.obstacles_revision);
+  auto& vehicles = state_msg_.vehicles();
+  vehicles.resize(world_.vehicles.size());
+  for (std::size_t i = 0; i < world_.vehicles.size(); ++i) {
+    const SimVehicle& v = world_.vehicles[i];
+    vehicles[i] = dds::to_msg(v.id, measured_state(world_, v, scenario_.world), v.mode);
+  }
+  state_msg_.wall_stamp_ns(dds::wall_clock_ns());
+  state_writer_->write(state_msg_);
+  ++states_published_;
+}
+
+void SimWorldNode::publish_events(const std::vector<WorldEvent>& events) {
+  for (const auto& e : events) {
+    msg::WorldEvent m = dds::to_msg(e);
+    event_writer_->write(m);
+    const std::string text = dds::describe(m);
+    if (e.kind == WorldEventKind::kCollisionVehicles || e.kind == WorldEventKind::kCollisionObstacle) {
+      ++collisions_;
+      spdlog::error("t={:.2f} {}", e.time, text);
+    } else {
+      spdlog::warn("t={:.2f} {}", e.time, text);
+    }
+  }
+}
+
+bool SimWorldNode::lockstep_collect(const std::atomic<bool>& stop) {
+  const auto tick_start = Clock::now();
+  auto next_retransmit = tick_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.retransmit_s));
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stop.load()) {
+    bool all = true;
+    for (std::size_t i = 0; i < command_readers_.size(); ++i) {
+      const VehicleId id = scenario_.vehicles[i].id;
+      const CommandSlot& slot = commands_[id];
+      const bool live = command_readers_[i]->alive_writers() > 0 && !slot.lost;
+      if (live && !(slot.has_command && slot.latest.state_tick() == world_.tick)) all = false;
+    }
+    if (all) break;
+    if (seconds_since(tick_start) > options_.answer_timeout_s) {
+      for (std::size_t i = 0; i < command_readers_.size(); ++i) {
+        const VehicleId id = scenario_.vehicles[i].id;
+        CommandSlot& slot = commands_[id];
+        if (!slot.lost && !(slot.has_command && slot.latest.state_tick() == world_.tick) &&
+            command_readers_[i]->alive_writers() > 0) {
+          slot.lost = true;
+          spdlog::warn("t={:.2f} agent {} did not answer tick {} within {} s: lost, continuing without it",
+                       world_.time, id, world_.tick, options_.answer_timeout_s);
+        }
+      }
+      break;
+    }
+    commands_cv_.wait_until(lock, next_retransmit);
+    if (Clock::now() >= next_retransmit) {
+      lock.unlock();
+      state_msg_.wall_stamp_ns(dds::wall_clock_ns());
+      state_writer_->write(state_msg_);  // same tick, same content: lost-sample recovery
+      ++retransmissions_;
+      lock.lock();
+      next_retransmit = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.retransmit_s));
+    }
+  }
+  // Apply this tick's answers.
+  for (auto& [id, slot] : commands_) {
+    if (slot.has_command && slot.latest.state_tick() == world_.tick &&
+        !(slot.applied_any && slot.applied_sequence == slot.latest.sequence_number())) {
+      apply_command(world_, id, dds::from_msg(slot.latest));
+      slot.applied_sequence = slot.latest.sequence_number();
+      slot.applied_any = true;
+    }
+  }
+  return !stop.load();
+}
+
+void SimWorldNode::apply_realtime_commands() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& [id, slot] : commands_) {
+    if (!slot.has_command) continue;
+    if (slot.applied_any && slot.applied_sequence == slot.latest.sequence_number()) continue;  // nothing new
+    apply_command(world_, id, dds::from_msg(slot.latest));
+    slot.applied_sequence = slot.latest.sequence_number();
+    slot.applied_any = true;
+  }
+}
+
+void SimWorldNode::log_progress() {
+  if (world_.time + 1e-9 < next_progress_) return;
+  next_progress_ += options_.progress_interval_s;
+  int active = 0, failsafe = 0;
+  for (const auto& v : world_.vehicles) {
+    active += v.mode == VehicleMode::kActive;
+    failsafe += v.mode == VehicleMode::kFailsafe;
+  }
+  spdlog::info("t={:7.2f} s tick {} vehicles active {} failsafe {} states {} retransmits {}", world_.time,
+               world_.tick, active, failsafe, states_published_, retransmissions_);
+}
+
+int SimWorldNode::run(const std::atomic<bool>& stop) {
+  spdlog::info("scenario '{}': {} vehicles, {} clock, physics {} Hz, states {} Hz, command timeout {} s",
+               scenario_.name, scenario_.vehicles.size(),
+               options_.clock == ClockMode::kLockstep ? "lockstep" : "realtime", scenario_.world.physics_rate_hz,
+               scenario_.world.state_rate_hz, scenario_.world.command_timeout_s);
+  if (!wait_for_start(stop)) return 130;
+  const auto wall_start = Clock::now();
+  const double period = scenario_.world.tick_period();
+  const auto end_tick = options_.duration_s > 0
+                            ? static_cast<std::uint64_t>(std::llround(options_.duration_s / period))
+                            : std::numeric_limits<std::uint64_t>::max();
+  auto next_wall = Clock::now();
+  const auto wall_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period / options_.realtime_factor));
+  while (!stop.load() && world_.tick <= end_tick) {
+    sync_mission();
+    publish_state();
+    log_progress();
+    if (world_.tick == end_tick) break;
+    if (options_.clock == ClockMode::kLockstep) {
+      if (!lockstep_collect(stop)) break;
+    } else {
+      next_wall += wall_period;
+      std::this_thread::sleep_until(next_wall);
+      if (Clock::now() - next_wall > wall_period) ++late_ticks_;
+      apply_realtime_commands();
+    }
+    publish_events(advance_tick(world_, scenario_.world));
+    current_tick_.store(world_.tick);
+  }
+  const double wall = seconds_since(wall_start);
+  std::vector<float> lat;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    lat = latencies_ms_;
+  }
+  spdlog::info("end at t={:.2f} s after {:.2f} s wall ({:.1f}x real time); {} states, {} retransmits, {} late ticks, "
+               "{} collisions; sense-to-actuate latency p50 {:.3f} ms p99 {:.3f} ms",
+               world_.time, wall, wall > 0 ? world_.time / wall : 0.0, states_published_, retransmissions_,
+               late_ticks_, collisions_, percentile(lat, 0.5), percentile(lat, 0.99));
+  if (!options_.stats_path.empty()) write_stats(wall);
+  return 0;
+}
+
+void SimWorldNode::write_stats(double wall) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::ofstream out(options_.stats_path);
+  if (!out) {
+    spdlog::error("cannot write stats to {}", options_.stats_path);
+    return;
+  }
+  double max_latency = latencies_ms_.empty() ? std::nan("") : *std::max_element(latencies_ms_.begin(), latencies_ms_.end());
+  auto num = [](double v) { return std::isfinite(v) ? std::to_string(v) : std::string("null"); };
+  out << "{\n  \"scenario\": \"" << scenario_.name << "\",\n"
+      << "  \"clock\": \"" << (options_.clock == ClockMode::kLockstep ? "lockstep" : "realtime") << "\",\n"
+      << "  \"sim_time_s\": " << world_.time << ",\n  \"wall_time_s\": " << wall << ",\n"
+      << "  \"speed_factor\": " << num(wall > 0 ? world_.time / wall : 0) << ",\n"
+      << "  \"states_published\": " << states_published_ << ",\n  \"retransmissions\": " << retransmissions_ << ",\n"
+      << "  \"late_ticks\": " << late_ticks_ << ",\n  \"collisions\": " << collisions_ << ",\n"
+      << "  \"latency_ms\": {\"count\": " << latencies_ms_.size() << ", \"p50\": " << num(percentile(latencies_ms_, 0.5))
+      << ", \"p99\": " << num(percentile(latencies_ms_, 0.99)) << ", \"max\": " << num(max_latency) << "},\n"
+      << "  \"commands_received\": {";
+  bool first = true;
+  for (const auto& [id, slot] : commands_) {
+    out << (first ? "" : ", ") << "\"" << id << "\": " << slot.received;
+    first = false;
+  }
+  out << "}\n}\n";
+}
+
+}  // namespace swarm

@@ -1,0 +1,94 @@
+#pragma once
+// sim_world's node: adapts DDS to the pure World (core/world.hpp). It owns the
+// participant, publishes swarm/state every tick, takes each vehicle's command
+// from its own topic, keeps the mission (it is the mission's keeper: it mirrors
+// the newest revision it sees and applies the scenario timeline) and publishes
+// world events.
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/mission.hpp"
+#include "core/scenario.hpp"
+#include "core/world.hpp"
+#include "dds/mission_channel.hpp"
+#include "dds/participant.hpp"
+#include "swarm_msgs/swarmPubSubTypes.h"
+
+namespace swarm {
+
+enum class ClockMode { kRealtime, kLockstep };
+
+struct SimOptions {
+  ClockMode clock = ClockMode::kRealtime;
+  double duration_s = 0.0;            // sim s; 0: until stopped
+  double start_timeout_s = 30.0;      // wall s to wait for every agent (and readers) before tick 0
+  int min_state_readers = 0;          // also wait for this many matched swarm/state readers
+  double answer_timeout_s = 2.0;      // lockstep, wall s: an agent silent this long at a tick is lost
+  double retransmit_s = 0.05;         // lockstep, wall s: resend the tick's state (best-effort loss)
+  double realtime_factor = 1.0;       // realtime: sim seconds per wall second
+  double progress_interval_s = 10.0;  // sim s between progress lines
+  std::string stats_path;             // if set: JSON with rates and latency at the end
+};
+
+class SimWorldNode {
+ public:
+  SimWorldNode(const Scenario& scenario, const SimOptions& options, const dds::ParticipantOptions& dds_options);
+  ~SimWorldNode();
+  // Runs until the duration elapses or `stop` is set. Returns a process exit code.
+  int run(const std::atomic<bool>& stop);
+
+ private:
+  struct CommandSlot {
+    msg::ControlCommand latest;
+    bool has_command = false;
+    std::uint64_t applied_sequence = 0;   // realtime: last sequence applied to the world
+    bool applied_any = false;
+    std::uint64_t received = 0;
+    bool lost = false;                    // lockstep: declared lost after answer_timeout_s
+  };
+
+  bool wait_for_start(const std::atomic<bool>& stop);
+  void on_command(const msg::ControlCommand& command);
+  void sync_mission();                    // adopt newer DDS revisions, apply timeline, mirror
+  void publish_state();
+  void publish_events(const std::vector<WorldEvent>& events);
+  bool lockstep_collect(const std::atomic<bool>& stop);  // waits for this tick's answers
+  void apply_realtime_commands();
+  void log_progress();
+  void write_stats(double wall_seconds) const;
+
+  const Scenario scenario_;
+  const SimOptions options_;
+  std::unique_ptr<dds::Participant> participant_;
+  WorldState world_;
+  Mission mission_;
+  std::size_t next_timeline_event_ = 0;
+  std::uint32_t epoch_ = 0;
+
+  std::unique_ptr<dds::Writer<msg::SwarmState, msg::SwarmStatePubSubType>> state_writer_;
+  std::unique_ptr<dds::Writer<msg::WorldEvent, msg::WorldEventPubSubType>> event_writer_;
+  std::unique_ptr<dds::Writer<msg::WorldInfo, msg::WorldInfoPubSubType>> info_writer_;
+  std::vector<std::unique_ptr<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>>> command_readers_;
+  std::unique_ptr<dds::MissionListener> mission_listener_;
+  std::unique_ptr<dds::MissionPublisher> mission_publisher_;
+  msg::SwarmState state_msg_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable commands_cv_;
+  std::map<VehicleId, CommandSlot> commands_;
+  std::vector<float> latencies_ms_;       // sense-to-actuate, wall ms
+  std::uint64_t states_published_ = 0;
+  std::uint64_t retransmissions_ = 0;
+  std::uint64_t late_ticks_ = 0;          // realtime: ticks that started late by > 1 period
+  std::uint64_t collisions_ = 0;
+  double next_progress_ = 0.0;
+  std::atomic<std::uint64_t> current_tick_{0};  // world_.tick, for the listener threads
+};
+
+}  // namespace swarm

@@ -1,0 +1,3 @@
+# expect: vehicles
+formation:
+  distances: [[0, 2], [2, 0]]

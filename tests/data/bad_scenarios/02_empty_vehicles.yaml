@@ -1,0 +1,4 @@
+# expect: vehicles
+vehicles: []
+formation:
+  distances: [[0, 2], [2, 0]]

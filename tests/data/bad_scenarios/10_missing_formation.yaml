@@ -1,0 +1,4 @@
+# expect: formation
+vehicles:
+  - {id: 1, position: [0, 0, 0]}
+  - {id: 2, position: [2, 0, 0]}

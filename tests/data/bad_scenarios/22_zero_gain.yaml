@@ -1,0 +1,9 @@
+# expect: controller.nested_saturation.gains[0]
+vehicles:
+  - {id: 1, position: [0, 0, 0]}
+  - {id: 2, position: [2, 0, 0]}
+formation:
+  distances: [[0, 2], [2, 0]]
+controller:
+  nested_saturation:
+    gains: [0, 0.9, 0.75, 0.7]

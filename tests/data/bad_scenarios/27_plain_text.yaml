@@ -1,0 +1,2 @@
+# expect: expected a mapping
+This is a scenario. Three quad-rotors fly in a delta.

@@ -1,0 +1,8 @@
+# expect: obstacles[0].radius
+vehicles:
+  - {id: 1, position: [0, 0, 0]}
+  - {id: 2, position: [2, 0, 0]}
+formation:
+  distances: [[0, 2], [2, 0]]
+obstacles:
+  - {id: 1, x: 5, y: 5}
