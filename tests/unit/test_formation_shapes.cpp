@@ -283,7 +283,7 @@ TEST(MakeShape, SparseKeepsNeighbourCountsSmall) {
 
 // -------------------------------------------------------- realisability ---
 
-TEST(Realisability, EveryGeneratedShapeIsRealisable) {
+TEST(ShapeRealisability, EveryGeneratedShapeIsRealisable) {
   for (const auto& shape : shape_names())
     for (std::size_t n : kCounts) {
       if (n < min_count(shape)) continue;
@@ -297,7 +297,7 @@ TEST(Realisability, EveryGeneratedShapeIsRealisable) {
     }
 }
 
-TEST(Realisability, FlexibleButConsistentSetsAreRealisable) {
+TEST(ShapeRealisability, FlexibleButConsistentSetsAreRealisable) {
   // A 4-cycle of 2 m sides: any rhombus meets it.
   const auto report = check_planar_realisability(
       from_distances(ids(4), {{1, 2, 2.0}, {2, 3, 2.0}, {3, 4, 2.0}, {1, 4, 2.0}}));
@@ -307,7 +307,7 @@ TEST(Realisability, FlexibleButConsistentSetsAreRealisable) {
   EXPECT_TRUE(check_planar_realisability(from_distances(ids(3), {})).realisable);
 }
 
-TEST(Realisability, FourPointsWithOneImpossibleDistanceNameThePair) {
+TEST(ShapeRealisability, FourPointsWithOneImpossibleDistanceNameThePair) {
   // Square of side 2 (diagonals 2 sqrt 2), but 1-4 (a side) asked to be 5 m:
   // longer than 1-2 + 2-4 = 2 + 2.83 m, impossible in any dimension.
   const double diagonal = 2.0 * std::sqrt(2.0);
@@ -318,7 +318,7 @@ TEST(Realisability, FourPointsWithOneImpossibleDistanceNameThePair) {
   EXPECT_NE(report.problem.find("distance 1-4 = 5 m"), std::string::npos) << report.problem;
 }
 
-TEST(Realisability, SparseChainWithImpossibleClosingDistanceNamesThePair) {
+TEST(ShapeRealisability, SparseChainWithImpossibleClosingDistanceNamesThePair) {
   // Path 1-2-3-4 has length 6 m; 1-4 = 10 m cannot be met.
   const auto report = check_planar_realisability(
       from_distances(ids(4), {{1, 2, 2.0}, {2, 3, 2.0}, {3, 4, 2.0}, {1, 4, 10.0}}));
@@ -330,7 +330,7 @@ TEST(Realisability, SparseChainWithImpossibleClosingDistanceNamesThePair) {
   EXPECT_NE(report.problem.find("1-2-3-4"), std::string::npos) << report.problem;
 }
 
-TEST(Realisability, TriangleInequalityViolationIsNotRealisable) {
+TEST(ShapeRealisability, TriangleInequalityViolationIsNotRealisable) {
   const auto report = check_planar_realisability(from_distances(ids(3), {{1, 2, 1.0}, {2, 3, 1.0}, {1, 3, 3.0}}));
   EXPECT_FALSE(report.realisable);
   // Best layout is collinear with legs x, x, 2x: 2(x-1)^2 + (2x-3)^2 is least
@@ -340,7 +340,7 @@ TEST(Realisability, TriangleInequalityViolationIsNotRealisable) {
   EXPECT_NE(report.problem.find("1-3"), std::string::npos) << report.problem;
 }
 
-TEST(Realisability, RegularTetrahedronNeedsThreeDimensions) {
+TEST(ShapeRealisability, RegularTetrahedronNeedsThreeDimensions) {
   const double a = 2.0;
   const auto report = check_planar_realisability(
       from_distances(ids(4), {{1, 2, a}, {1, 3, a}, {1, 4, a}, {2, 3, a}, {2, 4, a}, {3, 4, a}}));
@@ -355,7 +355,7 @@ TEST(Realisability, RegularTetrahedronNeedsThreeDimensions) {
   EXPECT_NE(report.problem.find("3 dimensions"), std::string::npos) << report.problem;
 }
 
-TEST(Realisability, SparseSetContainingATetrahedronIsNotRealisable) {
+TEST(ShapeRealisability, SparseSetContainingATetrahedronIsNotRealisable) {
   // Tetrahedron 1-4 plus vehicle 5 hung from 1 and 2: sparse, so the stress
   // minimisation path decides, and no path inequality fails.
   const double a = 2.0;
@@ -366,7 +366,7 @@ TEST(Realisability, SparseSetContainingATetrahedronIsNotRealisable) {
   EXPECT_NE(report.problem.find("cannot be met"), std::string::npos) << report.problem;
 }
 
-TEST(Realisability, ReportsMalformedDistances) {
+TEST(ShapeRealisability, ReportsMalformedDistances) {
   EXPECT_FALSE(check_planar_realisability(from_distances(ids(2), {{1, 1, 2.0}})).realisable);
   EXPECT_FALSE(check_planar_realisability(from_distances(ids(2), {{1, 2, -2.0}})).realisable);
   const auto twice = check_planar_realisability(from_distances(ids(2), {{1, 2, 2.0}, {2, 1, 3.0}}));

@@ -51,16 +51,24 @@ TEST(PaperScenario, ConvergesToDeltaAtGoalIn120s) {
   const Scenario sc = load_scenario(kScenarioPath);
   InProcessOptions opt;
   opt.duration_s = 120.0;
-  opt.record_every_ticks = 0;
+  opt.record_every_ticks = 12000;  // 100 Hz: keep only t = 0 and t = 120 s
   const RunResult r = run_in_process(sc, opt);
-  // Every pair 2 m apart, measured here from the final positions (not from the runner's metrics).
-  std::map<VehicleId, Eigen::Vector3d> final_positions;
-  ASSERT_EQ(r.final_metrics.pairs.size(), 3u);
-  for (const auto& p : r.final_metrics.pairs) {
-    EXPECT_NEAR(p.distance, 2.0, 0.05) << p.id_i << "-" << p.id_j;
-    EXPECT_NEAR(std::abs(p.error), std::abs(2.0 - p.distance), 1e-12);
+  ASSERT_EQ(r.samples.size(), 2u);
+  const RunSample& last = r.samples.back();
+  EXPECT_NEAR(last.time, 120.0, 1e-9);
+  // Every pair 2 m apart (eq. 58), measured here from the final positions.
+  ASSERT_EQ(last.vehicles.size(), 3u);
+  for (std::size_t a = 0; a < 3; ++a)
+    for (std::size_t b = a + 1; b < 3; ++b) {
+      const double d = (last.vehicles[a].state.position.head<2>() - last.vehicles[b].state.position.head<2>()).norm();
+      EXPECT_NEAR(d, 2.0, 0.05) << last.vehicles[a].id << "-" << last.vehicles[b].id;
+    }
+  ASSERT_EQ(last.vehicles[0].id, 1u);
+  EXPECT_LT((last.vehicles[0].state.position.head<2>() - Vec2(3.0, 2.0)).norm(), 0.05) << "leader not at (3, 2)";
+  for (const auto& v : last.vehicles) {
+    EXPECT_NEAR(v.state.position.z(), 1.0, 0.05) << "altitude setpoint";
+    EXPECT_EQ(v.mode, VehicleMode::kActive);
   }
-  EXPECT_LT(r.final_metrics.goal_error, 0.05) << "leader not at (3, 2)";
   EXPECT_GT(r.min_separation, 0.5) << "vehicles came closer than 0.5 m";
   for (const auto& e : r.events) {
     EXPECT_NE(e.kind, WorldEventKind::kCollisionVehicles) << "collision at t = " << e.time;
@@ -71,6 +79,20 @@ TEST(PaperScenario, ConvergesToDeltaAtGoalIn120s) {
   ::testing::Test::RecordProperty("settled_at_s", std::to_string(r.settled_at));
   ::testing::Test::RecordProperty("settle_005_s", std::to_string(r.settle.settle_time(1)));
   ::testing::Test::RecordProperty("min_separation_m", std::to_string(r.min_separation));
+}
+
+TEST(PaperScenario, ReversedBoundsOrderAlsoConverges) {
+  // ERRATA.md section 5: "Both orders converge in simulation with the gains of section 3."
+  Scenario sc = load_scenario(kScenarioPath);
+  sc.controller.position.bounds_order = BoundsOrder::kB1Outermost;
+  InProcessOptions opt;
+  opt.duration_s = 120.0;
+  opt.record_every_ticks = 0;
+  const RunResult r = run_in_process(sc, opt);
+  EXPECT_LT(r.final_metrics.max_error, 0.05);
+  EXPECT_LT(r.final_metrics.goal_error, 0.05);
+  EXPECT_GT(r.min_separation, 0.5);
+  ::testing::Test::RecordProperty("outermost_settled_at_s", std::to_string(r.settled_at));
 }
 
 // ---------------------------------------------------------------------------

@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# Launches a whole swarm for a scenario on this machine: sim_world, one agent
+# process per vehicle (or several per process with --agents-per-process) and a
+# recording ground_station; each process logs into the run directory. Stops
+# everything at the end or on Ctrl-C; exits non-zero if any process failed or,
+# with --until-settled, if the formation did not settle.
+set -uo pipefail
+
+usage() {
+  cat <<'TXT'
+usage: deploy/run_swarm.sh SCENARIO.yaml [options]
+
+  --clock lockstep|realtime   simulator clock (default lockstep: deterministic, fast)
+  --duration S                simulated seconds (default: the scenario's run.duration_s)
+  --until-settled             end as soon as the formation settled (exit 3 if not by --duration)
+  --domain N                  DDS domain id 0..232 (default: $SWARM_DOMAIN or 0)
+  --transport shm|udp|lan     DDS transport (default shm)
+  --agents-per-process N      host N agents per agent process (default 1)
+  --state-faults SPEC         faults on states sent by sim_world, e.g. delay=50,jitter=10,drop=0.2,seed=1
+  --command-faults SPEC       faults on commands sent by the agents
+  --out DIR                   base directory of run directories (default runs)
+  --run-dir DIR               exact run directory
+  --build-dir DIR             where the executables are (default: build, or $SWARM_BUILD_DIR)
+  --quiet                     no live lines
+  -h, --help                  this text
+TXT
+}
+
+die() { echo "run_swarm: $*" >&2; exit 2; }
+
+[ $# -ge 1 ] || { usage >&2; exit 2; }
+case "$1" in -h|--help) usage; exit 0;; esac
+SCENARIO="$1"; shift
+[ -f "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+CLOCK=lockstep; DURATION=""; UNTIL=""; DOMAIN="${SWARM_DOMAIN:-0}"; TRANSPORT="${SWARM_TRANSPORT:-shm}"
+PER_PROC=1; STATE_FAULTS=""; COMMAND_FAULTS=""; OUT="runs"; RUN_DIR=""; BUILD="${SWARM_BUILD_DIR:-$ROOT/build}"; QUIET=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --clock) CLOCK="${2:-}"; shift 2;;
+    --duration) DURATION="${2:-}"; shift 2;;
+    --until-settled) UNTIL="--until-settled"; shift;;
+    --domain) DOMAIN="${2:-}"; shift 2;;
+    --transport) TRANSPORT="${2:-}"; shift 2;;
+    --agents-per-process) PER_PROC="${2:-}"; shift 2;;
+    --state-faults) STATE_FAULTS="${2:-}"; shift 2;;
+    --command-faults) COMMAND_FAULTS="${2:-}"; shift 2;;
+    --out) OUT="${2:-}"; shift 2;;
+    --run-dir) RUN_DIR="${2:-}"; shift 2;;
+    --build-dir) BUILD="${2:-}"; shift 2;;
+    --quiet) QUIET="--quiet"; shift;;
+    -h|--help) usage; exit 0;;
+    *) die "unknown option '$1' (see --help)";;
+  esac
+done
+case "$CLOCK" in lockstep|realtime) ;; *) die "--clock must be lockstep or realtime";; esac
+[[ "$DOMAIN" =~ ^[0-9]+$ ]] && [ "$DOMAIN" -le 232 ] || die "--domain must be 0..232"
+[[ "$PER_PROC" =~ ^[1-9][0-9]*$ ]] || die "--agents-per-process must be a whole number >= 1"
+for exe in sim_world/sim_world agents/agent ground_station/ground_station; do
+  [ -x "$BUILD/$exe" ] || die "$BUILD/$exe not found: build first (cmake -S . -B build && cmake --build build -j2)"
+done
+
+# Vehicle ids from the scenario (the simulator validates the file itself).
+mapfile -t IDS < <(awk '/^vehicles:/{v=1;next} v&&/^[^ #-]/{v=0} v&&/id:/{match($0,/id: *[0-9]+/); s=substr($0,RSTART,RLENGTH); gsub(/[^0-9]/,"",s); print s}' "$SCENARIO")
+[ ${#IDS[@]} -gt 0 ] || die "no vehicle ids found in $SCENARIO"
+NAME="$(basename "$SCENARIO" .yaml)"
+[ -n "$RUN_DIR" ] || RUN_DIR="$OUT/$NAME-$(date +%Y%m%d-%H%M%S)-$$"
+mkdir -p "$RUN_DIR" || die "cannot create $RUN_DIR"
+cp "$SCENARIO" "$RUN_DIR/scenario.yaml"
+
+COMMON=(--domain "$DOMAIN" --transport "$TRANSPORT")
+DUR_ARGS=(); [ -n "$DURATION" ] && DUR_ARGS=(--duration "$DURATION")
+if [ -z "$DURATION" ]; then
+  DURATION=$(awk '/^run:/{r=1;next} r&&/^[^ #]/{r=0} r&&/duration_s:/{gsub(/[^0-9.]/,"",$2); print $2}' "$SCENARIO")
+  [ -n "$DURATION" ] || DURATION=120
+  DUR_ARGS=(--duration "$DURATION")
+fi
+
+# Agent groups: PER_PROC ids per process.
+GROUPS_=()
+for ((i = 0; i < ${#IDS[@]}; i += PER_PROC)); do
+  GROUPS_+=("$(IFS=,; echo "${IDS[*]:i:PER_PROC}")")
+done
+NPROCS=${#GROUPS_[@]}
+
+PIDS=(); NAMES=()
+cleanup_done=0
+stop_all() {
+  [ $cleanup_done -eq 1 ] && return; cleanup_done=1
+  for pid in "${PIDS[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+  for _ in $(seq 50); do
+    alive=0; for pid in "${PIDS[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break; sleep 0.1
+  done
+  for pid in "${PIDS[@]}"; do kill -KILL "$pid" 2>/dev/null; done
+}
+on_signal() { echo "run_swarm: interrupted, stopping all processes" >&2; [ -n "${GS_PID:-}" ] && kill -INT "$GS_PID" 2>/dev/null; wait "${GS_PID:-0}" 2>/dev/null; stop_all; exit 130; }
+trap on_signal INT TERM
+
+SIM_FAULTS=(); [ -n "$STATE_FAULTS" ] && SIM_FAULTS=(--faults "$STATE_FAULTS")
+AGENT_FAULTS=(); [ -n "$COMMAND_FAULTS" ] && AGENT_FAULTS=(--faults "$COMMAND_FAULTS")
+SIM_TRANSPORT=("${COMMON[@]}")
+
+echo "run_swarm: '$NAME', ${#IDS[@]} vehicles in $NPROCS agent process(es), $CLOCK clock, domain $DOMAIN, $TRANSPORT; logs in $RUN_DIR"
+"$BUILD/sim_world/sim_world" "$SCENARIO" --clock "$CLOCK" "${SIM_TRANSPORT[@]}" "${SIM_FAULTS[@]}" \
+  --min-state-readers $((NPROCS + 1)) "${DUR_ARGS[@]}" --stats "$RUN_DIR/sim_stats.json" > "$RUN_DIR/sim_world.log" 2>&1 &
+PIDS+=($!); NAMES+=(sim_world)
+for g in "${GROUPS_[@]}"; do
+  "$BUILD/agents/agent" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${AGENT_FAULTS[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
+  PIDS+=($!); NAMES+=("agent $g")
+done
+"$BUILD/ground_station/ground_station" "${COMMON[@]}" record "$SCENARIO" --run-dir "$RUN_DIR" "${DUR_ARGS[@]}" $UNTIL $QUIET \
+  --idle-timeout 30 > "$RUN_DIR/ground_station.out" 2> "$RUN_DIR/ground_station.log" &
+GS_PID=$!
+tail -n +1 -f --pid="$GS_PID" "$RUN_DIR/ground_station.out" &
+TAIL_PID=$!
+wait "$GS_PID"; GS_RC=$?
+wait "$TAIL_PID" 2>/dev/null
+stop_all
+FAILED=0
+for i in "${!PIDS[@]}"; do
+  wait "${PIDS[$i]}"; rc=$?
+  # 143/130: ended by our TERM/INT; anything else non-zero is a failure.
+  if [ $rc -ne 0 ] && [ $rc -ne 143 ] && [ $rc -ne 130 ]; then
+    echo "run_swarm: ${NAMES[$i]} failed with exit code $rc (log in $RUN_DIR)" >&2; FAILED=1
+  fi
+done
+echo "run_swarm: run directory $RUN_DIR"
+[ $FAILED -eq 0 ] || exit 1
+exit "$GS_RC"
