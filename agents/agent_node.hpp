@@ -29,7 +29,7 @@ struct AgentOptions {
   double input_timeout_s = 0.0;   // 0: the scenario's agent.input_timeout_s
   double duration_s = 0.0;        // sim s seen in swarm/state; 0: until stopped
   int status_every = 1;           // publish AgentStatus every n-th cycle
-  double mission_wait_s = 2.0;    // lockstep: wall s to wait for the tick's mission revisions
+  double mission_wait_s = 5.0;    // lockstep: wall s to wait for the tick's mission revisions
 };
 
 class AgentNode {

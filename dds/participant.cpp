@@ -47,15 +47,15 @@ Locator_t udp_locator(const std::string& address) {
 }  // namespace
 
 Transport parse_transport(const std::string& t) {
-  if (t == "shm") return Transport::kShm;
+  if (t == "local") return Transport::kLocal;
   if (t == "udp") return Transport::kUdpLoopback;
   if (t == "lan") return Transport::kLan;
-  throw std::invalid_argument("unknown transport '" + t + "' (use shm, udp or lan)");
+  throw std::invalid_argument("unknown transport '" + t + "' (use local, udp or lan)");
 }
 
 std::string to_string(Transport t) {
   switch (t) {
-    case Transport::kShm: return "shm";
+    case Transport::kLocal: return "local";
     case Transport::kUdpLoopback: return "udp";
     case Transport::kLan: return "lan";
   }
@@ -87,32 +87,27 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   auto& builtin = qos.wire_protocol().builtin;
 
   Transport mode = options_.transport;
-  if (options_.faults.enabled() && mode == Transport::kShm) {
-    // Shared memory would bypass the fault layer: faults imply UDP.
+  if (options_.faults.enabled() && mode == Transport::kLocal) {
+    // Shared memory would bypass the fault layer: faults imply UDP only.
     mode = Transport::kUdpLoopback;
   }
-  const bool loopback = (mode == Transport::kUdpLoopback);
-  if (mode == Transport::kShm) {
-    auto shm = std::make_shared<SharedMemTransportDescriptor>();
-    transport.user_transports.push_back(shm);
+  auto udp = std::make_shared<UDPv4TransportDescriptor>();
+  if (mode != Transport::kLan) {
+    // Loopback only, unicast discovery: nothing leaves 127.0.0.1.
+    udp->interfaceWhiteList.push_back("127.0.0.1");
+    udp->maxInitialPeersRange = kLoopbackPeerRange;
+    builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
+    builtin.metatrafficUnicastLocatorList.push_back(udp_locator("127.0.0.1"));
+    qos.wire_protocol().default_unicast_locator_list.push_back(udp_locator("127.0.0.1"));
+  }
+  for (const auto& peer : options_.peers) builtin.initialPeersList.push_back(udp_locator(peer));
+  if (options_.faults.enabled()) {
+    fault_stats_ = std::make_shared<FaultStats>();
+    transport.user_transports.push_back(make_fault_transport(options_.faults, udp, fault_stats_));
   } else {
-    auto udp = std::make_shared<UDPv4TransportDescriptor>();
-    if (loopback) {
-      udp->interfaceWhiteList.push_back("127.0.0.1");
-      udp->maxInitialPeersRange = kLoopbackPeerRange;
-      builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
-      // Unicast only: no multicast locators, so nothing leaves the loopback interface.
-      builtin.metatrafficUnicastLocatorList.push_back(udp_locator("127.0.0.1"));
-      qos.wire_protocol().default_unicast_locator_list.push_back(udp_locator("127.0.0.1"));
-    }
-    for (const auto& peer : options_.peers) builtin.initialPeersList.push_back(udp_locator(peer));
-    if (options_.faults.enabled()) {
-      fault_stats_ = std::make_shared<FaultStats>();
-      transport.user_transports.push_back(make_fault_transport(options_.faults, udp, fault_stats_));
-    } else {
-      transport.user_transports.push_back(udp);
-    }
-    if (mode == Transport::kLan) transport.user_transports.push_back(std::make_shared<SharedMemTransportDescriptor>());
+    transport.user_transports.push_back(udp);
+    // Local peers use shared memory (Fast DDS prefers it over UDP when both match).
+    transport.user_transports.push_back(std::make_shared<SharedMemTransportDescriptor>());
   }
 
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
@@ -138,16 +133,30 @@ fdds::Topic* Participant::create_topic_locked(const std::string& name, const std
   return t;
 }
 
+bool Participant::data_sharing_allowed() const {
+  // Data sharing (zero-copy between processes on one host) bypasses every
+  // transport, the fault layer included: only the pure shared-memory mode keeps it.
+  return options_.transport != Transport::kUdpLoopback && !options_.faults.enabled();
+}
+
 fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::string& profile,
                                              fdds::DataWriterListener* listener) {
-  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(topic, profile, listener);
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK)
+    throw DdsError("unknown DataWriter QoS profile " + profile);
+  if (!data_sharing_allowed()) qos.data_sharing().off();
+  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
   if (!w) throw DdsError("cannot create writer on " + topic->get_name() + " with QoS profile " + profile);
   return w;
 }
 
 fdds::DataReader* Participant::create_reader(fdds::Topic* topic, const std::string& profile,
                                              fdds::DataReaderListener* listener) {
-  fdds::DataReader* r = subscriber_->create_datareader_with_profile(topic, profile, listener);
+  fdds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK)
+    throw DdsError("unknown DataReader QoS profile " + profile);
+  if (!data_sharing_allowed()) qos.data_sharing().off();
+  fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
   if (!r) throw DdsError("cannot create reader on " + topic->get_name() + " with QoS profile " + profile);
   return r;
 }

@@ -38,19 +38,20 @@ class DdsError : public std::runtime_error {
 
 // How a participant reaches its peers.
 enum class Transport {
-  kShm,          // shared memory only: one host, fastest; no network traffic at all
-  kUdpLoopback,  // UDPv4 on 127.0.0.1 with unicast discovery: one host, and the
-                 // mode fault injection uses (it needs a socket transport)
+  kLocal,        // one host: shared memory (+ data sharing) between local peers, UDPv4 on
+                 // 127.0.0.1 with unicast discovery as the fallback; no traffic off the host
+  kUdpLoopback,  // UDPv4 on 127.0.0.1 only: the mode fault injection uses (it needs a
+                 // socket transport); interoperates with kLocal peers over UDP
   kLan,          // UDPv4 on all interfaces (+ shared memory), multicast discovery
                  // plus any --peers: processes across machines or containers
 };
-Transport parse_transport(const std::string& text);  // "shm" | "udp" | "lan"; throws std::invalid_argument
+Transport parse_transport(const std::string& text);  // "local" | "udp" | "lan"; throws std::invalid_argument
 std::string to_string(Transport transport);
 
 struct ParticipantOptions {
   int domain_id = 0;               // 0..232 (UDP port formula limit)
   std::string name = "swarm";      // participant name, shown by DDS tools
-  Transport transport = Transport::kShm;
+  Transport transport = Transport::kLocal;
   std::vector<std::string> peers;  // kLan: extra unicast initial peers (IPv4 addresses)
   FaultConfig faults;              // enabled: outbound user data is delayed / dropped
 };
@@ -90,6 +91,7 @@ class Participant {
 
  private:
   static ReturnCode ReturnOk();
+  bool data_sharing_allowed() const;
   fdds::Topic* create_topic_locked(const std::string& name, const std::string& type_name);
 
   ParticipantOptions options_;
@@ -146,7 +148,10 @@ class Reader : public fdds::DataReaderListener {
   Reader& operator=(const Reader&) = delete;
 
   int matched() const { return matched_.load(); }
+  // Writers whose liveliness (QoS) holds; -1 until the first liveliness report.
   int alive_writers() const { return alive_.load(); }
+  // Matched, and not known to have lost liveliness (a killed process).
+  bool has_live_writer() const { return matched_.load() > 0 && alive_.load() != 0; }
 
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
@@ -169,7 +174,7 @@ class Reader : public fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
   T sample_;  // reused: only the listener thread touches it
   std::atomic<int> matched_{0};
-  std::atomic<int> alive_{0};
+  std::atomic<int> alive_{-1};
 };
 
 // Wall clock in ns (CLOCK_REALTIME), for message stamps.

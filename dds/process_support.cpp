@@ -15,9 +15,9 @@ extern "C" void on_stop_signal(int) { g_stop.store(true); }
 void add_common_flags(CLI::App& app, CommonFlags& f) {
   app.add_option("--domain", f.domain, "DDS domain id, 0..232 (env SWARM_DOMAIN; default 0)")->check(CLI::Range(0, 232));
   app.add_option("--transport", f.transport,
-                 "shm: shared memory, one host (default); udp: UDP on 127.0.0.1; lan: UDP on all interfaces with "
-                 "multicast discovery, across machines/containers (env SWARM_TRANSPORT)")
-      ->check(CLI::IsMember({"shm", "udp", "lan"}));
+                 "local: one host, shared memory with UDP 127.0.0.1 fallback (default); udp: UDP on 127.0.0.1 only; "
+                 "lan: UDP on all interfaces with multicast discovery, across machines/containers (env SWARM_TRANSPORT)")
+      ->check(CLI::IsMember({"local", "udp", "lan"}));
   app.add_option("--peers", f.peers, "comma-separated IPv4 unicast discovery peers for --transport lan (env SWARM_PEERS)");
   app.add_option("--faults", f.faults,
                  "network faults on this process's outbound data, e.g. delay=50,jitter=10,drop=0.2,seed=7 "

@@ -12,7 +12,7 @@ namespace swarm::dds {
 
 struct CommonFlags {
   int domain = -1;            // -1: SWARM_DOMAIN or 0
-  std::string transport;      // empty: SWARM_TRANSPORT or shm
+  std::string transport;      // empty: SWARM_TRANSPORT or local
   std::string peers;          // comma-separated
   std::string faults;         // FaultConfig text
   std::string log_level = "info";

@@ -14,7 +14,7 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
   --duration S                simulated seconds (default: the scenario's run.duration_s)
   --until-settled             end as soon as the formation settled (exit 3 if not by --duration)
   --domain N                  DDS domain id 0..232 (default: $SWARM_DOMAIN or 0)
-  --transport shm|udp|lan     DDS transport (default shm)
+  --transport local|udp|lan   DDS transport (default local: shared memory + UDP on 127.0.0.1)
   --agents-per-process N      host N agents per agent process (default 1)
   --state-faults SPEC         faults on states sent by sim_world, e.g. delay=50,jitter=10,drop=0.2,seed=1
   --command-faults SPEC       faults on commands sent by the agents
@@ -34,7 +34,7 @@ SCENARIO="$1"; shift
 [ -f "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-CLOCK=lockstep; DURATION=""; UNTIL=""; DOMAIN="${SWARM_DOMAIN:-0}"; TRANSPORT="${SWARM_TRANSPORT:-shm}"
+CLOCK=lockstep; DURATION=""; UNTIL=""; DOMAIN="${SWARM_DOMAIN:-0}"; TRANSPORT="${SWARM_TRANSPORT:-local}"
 PER_PROC=1; STATE_FAULTS=""; COMMAND_FAULTS=""; OUT="runs"; RUN_DIR=""; BUILD="${SWARM_BUILD_DIR:-$ROOT/build}"; QUIET=""
 while [ $# -gt 0 ]; do
   case "$1" in

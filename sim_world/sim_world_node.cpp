@@ -206,7 +206,7 @@ bool SimWorldNode::lockstep_collect(const std::atomic<bool>& stop) {
     for (std::size_t i = 0; i < command_readers_.size(); ++i) {
       const VehicleId id = scenario_.vehicles[i].id;
       const CommandSlot& slot = commands_[id];
-      const bool live = command_readers_[i]->alive_writers() > 0 && !slot.lost;
+      const bool live = command_readers_[i]->has_live_writer() && !slot.lost;
       if (live && !(slot.has_command && slot.latest.state_tick() == world_.tick)) all = false;
     }
     if (all) break;
@@ -215,7 +215,7 @@ bool SimWorldNode::lockstep_collect(const std::atomic<bool>& stop) {
         const VehicleId id = scenario_.vehicles[i].id;
         CommandSlot& slot = commands_[id];
         if (!slot.lost && !(slot.has_command && slot.latest.state_tick() == world_.tick) &&
-            command_readers_[i]->alive_writers() > 0) {
+            command_readers_[i]->has_live_writer()) {
           slot.lost = true;
           spdlog::warn("t={:.2f} agent {} did not answer tick {} within {} s: lost, continuing without it",
                        world_.time, id, world_.tick, options_.answer_timeout_s);

@@ -29,7 +29,8 @@ struct SimOptions {
   double duration_s = 0.0;            // sim s; 0: until stopped
   double start_timeout_s = 30.0;      // wall s to wait for every agent (and readers) before tick 0
   int min_state_readers = 0;          // also wait for this many matched swarm/state readers
-  double answer_timeout_s = 2.0;      // lockstep, wall s: an agent silent this long at a tick is lost
+  double answer_timeout_s = 10.0;     // lockstep, wall s: a live agent silent this long at a tick is lost
+                                      // (a killed agent is noticed sooner, by liveliness: 1 s lease)
   double retransmit_s = 0.05;         // lockstep, wall s: resend the tick's state (best-effort loss)
   double realtime_factor = 1.0;       // realtime: sim seconds per wall second
   double progress_interval_s = 10.0;  // sim s between progress lines

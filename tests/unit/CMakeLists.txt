@@ -16,7 +16,7 @@ swarm_unit_test(test_quadrotor_dynamics SOURCES test_quadrotor_dynamics.cpp DEPS
 swarm_unit_test(test_single_vehicle SOURCES test_single_vehicle.cpp DEPS swarm::agent_cycle swarm::world swarm::formation_controller)
 swarm_unit_test(test_paper_scenario SOURCES test_paper_scenario.cpp DEPS swarm::inprocess_run swarm::scenario swarm::world swarm::formation_metrics)
 swarm_unit_test(test_formation_shapes SOURCES test_formation_shapes.cpp DEPS swarm::formation)
-swarm_unit_test(test_fault_config SOURCES test_fault_config.cpp DEPS swarm::fault_injection_objects)
+swarm_unit_test(test_fault_config SOURCES test_fault_config.cpp DEPS swarm::dds)
 swarm_unit_test(test_scenario SOURCES test_scenario.cpp DEPS swarm::scenario)
 swarm_unit_test(test_metrics SOURCES test_metrics.cpp DEPS swarm::formation_metrics)
 swarm_unit_test(test_world SOURCES test_world.cpp DEPS swarm::world)
