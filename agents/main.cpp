@@ -21,7 +21,11 @@ int main(int argc, char** argv) {
   app.add_option("--duration", options.duration_s, "stop after this many simulated seconds; 0 = until Ctrl-C")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--status-every", options.status_every, "publish agent status every n-th cycle (0 = never)")->check(CLI::NonNegativeNumber)->capture_default_str();
   swarm::dds::add_common_flags(app, common);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help prints and exits 0; usage errors exit 2
+  }
   std::string name;
   try {
     options.ids = !id_text.empty() ? swarm::parse_id_list(id_text) : std::vector<swarm::VehicleId>{};

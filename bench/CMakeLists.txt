@@ -1,1 +1,22 @@
-# bench
+# Benchmarks. micro_bench: Google Benchmark over the pure libraries (force,
+# nested saturation, RK4, whole-swarm control step, world tick), the batched
+# state message (translation, CDR) and the in-process whole-swarm speed.
+# bench/run_all.sh builds it, runs it and the multi-process benchmarks, and
+# writes bench/results/latest.{json,md}.
+find_package(benchmark REQUIRED)
+
+add_executable(micro_bench micro_bench.cpp)
+target_link_libraries(micro_bench PRIVATE
+  swarm::potential_field
+  swarm::nested_saturation
+  swarm::quadrotor_dynamics
+  swarm::formation
+  swarm::formation_controller
+  swarm::agent_cycle
+  swarm::world
+  swarm::scenario
+  swarm::inprocess_run
+  swarm::dds          # translators + generated types, for the SwarmState message benchmarks
+  benchmark::benchmark
+  swarm::warnings)
+target_compile_definitions(micro_bench PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

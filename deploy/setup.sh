@@ -7,7 +7,7 @@ set -euo pipefail
 PACKAGES=(
   cmake g++ make git pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen
-  libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
+  libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox python3 procps
 )

@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   CLI::App app{"ground_station: records a flying swarm (states, agent status, formation errors, events) into a run "
                "directory and changes its mission at runtime (goal, obstacles, formation, leader)."};
   app.require_subcommand(1);
+  app.fallthrough();  // --domain etc. may also follow the subcommand
   swarm::dds::CommonFlags common;
   swarm::dds::add_common_flags(app, common);
   double wait_s = 5.0;
@@ -133,7 +134,11 @@ int main(int argc, char** argv) {
   auto* formation = add_injection("formation", "formation --shape line|delta|grid|ring|wedge|hexagon [--spacing S]; or --distances '[[..],..]'");
   auto* leader = add_injection("leader", "change the leader: leader --id N");
   auto* console = app.add_subcommand("console", "interactive console with the same commands (help for each)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help prints and exits 0; usage errors exit 2
+  }
 
   swarm::dds::setup_logging("ground_station", common.log_level);
   try {
@@ -147,9 +152,22 @@ int main(int argc, char** argv) {
     if (console->parsed()) return run_console(dds, wait_s);
     for (auto* sub : {goal, clear, obstacle, formation, leader}) {
       if (!sub->parsed()) continue;
-      words = sub->remaining();
-      words.insert(words.begin(), sub->get_name());
-      return run_injection(words, dds, wait_s);
+      // The common flags may follow the command words too: take them out.
+      std::vector<std::string> rest = sub->remaining();
+      swarm::dds::CommonFlags late = common;
+      words = {sub->get_name()};
+      for (std::size_t i = 0; i < rest.size(); ++i) {
+        const std::string& w = rest[i];
+        const bool has_value = i + 1 < rest.size();
+        if (w == "--domain" && has_value) late.domain = std::stoi(rest[++i]);
+        else if (w == "--transport" && has_value) late.transport = rest[++i];
+        else if (w == "--peers" && has_value) late.peers = rest[++i];
+        else if (w == "--faults" && has_value) late.faults = rest[++i];
+        else if (w == "--wait" && has_value) wait_s = std::stod(rest[++i]);
+        else if (w == "--log-level" && has_value) ++i;
+        else words.push_back(w);
+      }
+      return run_injection(words, swarm::dds::participant_options(late, "ground_station"), wait_s);
     }
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("bad scenario: {}", e.what());

@@ -28,7 +28,11 @@ int main(int argc, char** argv) {
   app.add_option("--progress", options.progress_interval_s, "simulated seconds between progress lines")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--stats", options.stats_path, "write run statistics (rates, latency percentiles) to this JSON file");
   swarm::dds::add_common_flags(app, common);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help prints and exits 0; usage errors exit 2
+  }
   swarm::dds::setup_logging("sim_world", common.log_level);
   options.clock = clock == "lockstep" ? swarm::ClockMode::kLockstep : swarm::ClockMode::kRealtime;
   try {

@@ -1,0 +1,138 @@
+// Multi-process and closed-loop tiers: the real sim_world, agent and
+// ground_station executables over Fast DDS, each test on its own domain id.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/inprocess_run.hpp"
+#include "core/scenario.hpp"
+#include "process_harness.hpp"
+
+namespace swarm::test {
+namespace {
+
+void expect_delta_converged(const nlohmann::json& s, double tolerance) {
+  ASSERT_EQ(s["pairs"].size(), 3u);
+  for (const auto& p : s["pairs"]) {
+    EXPECT_NEAR(p["distance_m"].get<double>(), 2.0, tolerance) << p.dump();
+  }
+  EXPECT_LT(s["goal_error_m"].get<double>(), tolerance);
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+}
+
+// Issue: the paper's delta flown by the real processes in lockstep converges,
+// and (lockstep is deterministic) ends exactly where the in-process run does.
+TEST(SwarmProcesses, PaperDeltaLockstepConvergesAndMatchesInProcess) {
+  const std::string dir = scratch_dir("paper_delta_lockstep");
+  Swarm swarm(dir, 60, scenario("paper_delta.yaml"));
+  swarm.start_sim({"--clock", "lockstep", "--min-state-readers", "4", "--duration", "200", "--stats", dir + "/sim_stats.json"});
+  for (int id : {1, 2, 3}) swarm.start_agent(id);
+  swarm.start_recorder(dir + "/run", {"--until-settled", "--duration", "150", "--quiet"});
+  ASSERT_EQ(swarm.recorder->wait(120.0), 0) << read_text(dir + "/ground_station.log");
+  const auto s = read_json(dir + "/run/summary.json");
+  expect_delta_converged(s, 0.05);
+  EXPECT_GT(s["min_pair_separation_m"].get<double>(), 0.5);
+  EXPECT_EQ(s["state_ticks_missed"].get<int>(), 0);
+
+  // The in-process reference, stopped by the same settle rule.
+  const Scenario sc = load_scenario(scenario("paper_delta.yaml"));
+  InProcessOptions opt;
+  opt.stop_when_settled = true;
+  opt.duration_s = 150;
+  opt.record_every_ticks = 0;
+  const RunResult ref = run_in_process(sc, opt);
+  ASSERT_TRUE(ref.settled);
+  EXPECT_NEAR(s["settled_at_s"].get<double>(), ref.settled_at, 1e-9);
+  for (const auto& p : ref.final_metrics.pairs) {
+    bool found = false;
+    for (const auto& q : s["pairs"]) {
+      if (q["i"].get<unsigned>() == p.id_i && q["j"].get<unsigned>() == p.id_j) {
+        // summary.json prints 6 significant digits.
+        EXPECT_NEAR(q["distance_m"].get<double>(), p.distance, 1e-5);
+        found = true;
+      }
+    }
+    EXPECT_TRUE(found);
+  }
+}
+
+// Issue: the obstacle case: never inside the obstacle, formation reaches the goal.
+TEST(SwarmProcesses, PaperObstacleLockstepAvoidsAndArrives) {
+  const std::string dir = scratch_dir("paper_obstacle_lockstep");
+  Swarm swarm(dir, 61, scenario("paper_obstacle.yaml"));
+  swarm.start_sim({"--clock", "lockstep", "--min-state-readers", "4", "--duration", "250"});
+  for (int id : {1, 2, 3}) swarm.start_agent(id);
+  swarm.start_recorder(dir + "/run", {"--until-settled", "--duration", "200", "--quiet"});
+  ASSERT_EQ(swarm.recorder->wait(150.0), 0) << read_text(dir + "/ground_station.log");
+  const auto s = read_json(dir + "/run/summary.json");
+  expect_delta_converged(s, 0.05);
+  ASSERT_FALSE(s["min_obstacle_clearance_m"].is_null());
+  EXPECT_GT(s["min_obstacle_clearance_m"].get<double>(), 0.0);
+  // The obstacle really was in the way: someone came within its influence distance (2 m).
+  EXPECT_LT(s["min_obstacle_clearance_m"].get<double>(), 1.0);
+}
+
+// Issue: realtime mode: states and commands flow at their configured rates.
+TEST(SwarmProcesses, RealtimeRatesMatchConfiguration) {
+  const std::string dir = scratch_dir("realtime_rates");
+  Swarm swarm(dir, 62, scenario("paper_delta.yaml"));
+  swarm.start_sim({"--clock", "realtime", "--min-state-readers", "4", "--duration", "5", "--stats", dir + "/sim_stats.json"});
+  for (int id : {1, 2, 3}) swarm.start_agent(id);
+  swarm.start_recorder(dir + "/run", {"--duration", "4.9", "--quiet"});
+  ASSERT_EQ(swarm.sim->wait(60.0), 0) << read_text(dir + "/sim_world.log");
+  ASSERT_EQ(swarm.recorder->wait(20.0), 0) << read_text(dir + "/ground_station.log");
+  const auto stats = read_json(dir + "/sim_stats.json");
+  const double wall = stats["wall_time_s"].get<double>();
+  const double sim_time = stats["sim_time_s"].get<double>();
+  EXPECT_NEAR(sim_time, 5.0, 1e-9);
+  EXPECT_NEAR(sim_time / wall, 1.0, 0.05) << "realtime pacing";
+  // 100 Hz states: 5 s -> 501 samples (tick 0..500).
+  EXPECT_EQ(stats["states_published"].get<int>(), 501);
+  for (const auto& [id, count] : stats["commands_received"].items()) {
+    // 100 Hz agents over ~5 s of wall time.
+    EXPECT_GT(count.get<double>(), 0.9 * 100 * wall) << "vehicle " << id;
+    EXPECT_LT(count.get<double>(), 1.1 * 100 * wall) << "vehicle " << id;
+  }
+  const auto s = read_json(dir + "/run/summary.json");
+  EXPECT_GT(s["state_samples"].get<int>(), 450);
+  EXPECT_EQ(s["clock"].get<std::string>(), "realtime");
+  EXPECT_GT(s["status_samples"].get<int>(), 3 * 400);
+}
+
+// Issue: the launcher starts everything, logs each process, stops all, and
+// returns the ground station's verdict.
+TEST(SwarmProcesses, LauncherFliesPaperDelta) {
+  const std::string dir = scratch_dir("launcher");
+  Process launcher({"/bin/bash", source_dir() + "/deploy/run_swarm.sh", scenario("paper_delta.yaml"), "--until-settled",
+                    "--domain", "63", "--run-dir", dir + "/run", "--build-dir", build_dir(), "--quiet"},
+                   dir + "/launcher.log");
+  ASSERT_EQ(launcher.wait(120.0), 0) << read_text(dir + "/launcher.log");
+  for (const char* f : {"states.csv", "errors.csv", "status.csv", "events.csv", "mission.csv", "summary.json",
+                        "sim_world.log", "agent_1.log", "agent_2.log", "agent_3.log", "ground_station.log", "sim_stats.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + f)) << f;
+  EXPECT_EQ(read_text(dir + "/run/states.csv").substr(0, 33), "t,id,x,y,z,vx,vy,vz,phi,theta,psi");
+  EXPECT_EQ(read_text(dir + "/run/errors.csv").substr(0, 19), "t,e_1_2,e_1_3,e_2_3");
+  expect_delta_converged(read_json(dir + "/run/summary.json"), 0.05);
+}
+
+// Bad input to an executable: a clear one-line error and a non-zero exit, no crash.
+TEST(SwarmProcesses, BadScenarioIsAClearError) {
+  const std::string dir = scratch_dir("bad_scenario");
+  std::ofstream(dir + "/bad.yaml") << "vehicles:\n  - {id: 1, position: [0, 0]}\nformation: {distances: [[0]]}\ngoal: {x: .nan, y: 0}\n";
+  for (const std::string e : {"sim_world/sim_world", "ground_station/ground_station"}) {
+    std::vector<std::string> argv{exe(e)};
+    if (e.find("ground") != std::string::npos) argv.push_back("record");
+    argv.push_back(dir + "/bad.yaml");
+    argv.push_back("--domain");
+    argv.push_back("64");
+    Process p(argv, dir + "/out.log");
+    EXPECT_EQ(p.wait(30.0), 2) << e;
+    EXPECT_NE(read_text(dir + "/out.log").find("goal"), std::string::npos) << read_text(dir + "/out.log");
+  }
+  Process missing({exe("agents/agent"), dir + "/nope.yaml", "--id", "1", "--domain", "64"}, dir + "/missing.log");
+  EXPECT_EQ(missing.wait(30.0), 2);
+  EXPECT_NE(read_text(dir + "/missing.log").find("cannot open"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swarm::test
