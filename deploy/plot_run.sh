@@ -1,0 +1,355 @@
+#!/usr/bin/env bash
+# Turns a run directory written by the ground station (ground_station/recorder.hpp)
+# into PNG figures with gnuplot, the counterparts of the paper's Figs. 5-9:
+#   trajectories.png     x-y paths, start (x), final position (filled), goal, obstacles (Figs. 5, 7)
+#   pair_errors.png      every e_I_J column of errors.csv, L~ = L_d - L, over time (Figs. 6, 8)
+#   leader_controls.png  the leader's tau_theta and tau_phi from status.csv (Fig. 9)
+#   summary_metrics.png  max/rms pair error and goal error over time, log scale
+# Columns are found by their header names, so any number of vehicles and pairs
+# works. Needs only bash, awk (POSIX; mawk is fine), sort and gnuplot.
+# Exit codes: 0 figures written (skipped ones are warned about), 1 gnuplot failed
+# or no figure could be drawn, 2 bad usage or missing input.
+set -uo pipefail
+
+usage() {
+  cat <<'TXT'
+usage: deploy/plot_run.sh RUN_DIR [options]
+
+  RUN_DIR           a run directory (states.csv, errors.csv, status.csv, mission.csv;
+                    summary.json and scenario.yaml are used when present)
+  --out DIR         where the PNG files go (default RUN_DIR/figures)
+  --size WxH        image size in pixels (default 900x650)
+  --zoom S          length of the zoomed first window of leader_controls.png, s (default 10)
+  --max-points N    at most N points per vehicle path (default 5000; the last point is kept)
+  -h, --help        this text
+
+Writes trajectories.png, pair_errors.png, leader_controls.png and summary_metrics.png.
+Example: deploy/plot_run.sh runs/paper_delta-20260101-120000-1234 --out docs/figures/delta
+TXT
+}
+
+die() { echo "plot_run: $*" >&2; exit 2; }
+warn() { echo "plot_run: warning: $*" >&2; }
+
+RUN_DIR=""; OUT=""; SIZE="900x650"; ZOOM=10; MAX_POINTS=5000
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -h|--help) usage; exit 0;;
+    --out) [ $# -ge 2 ] || die "--out needs a directory"; OUT="$2"; shift 2;;
+    --size) [ $# -ge 2 ] || die "--size needs WxH"; SIZE="$2"; shift 2;;
+    --zoom) [ $# -ge 2 ] || die "--zoom needs seconds"; ZOOM="$2"; shift 2;;
+    --max-points) [ $# -ge 2 ] || die "--max-points needs a number"; MAX_POINTS="$2"; shift 2;;
+    -*) die "unknown option '$1' (see --help)";;
+    *) [ -z "$RUN_DIR" ] || die "only one RUN_DIR, got '$RUN_DIR' and '$1'"; RUN_DIR="$1"; shift;;
+  esac
+done
+[ -n "$RUN_DIR" ] || { usage >&2; exit 2; }
+[[ "$SIZE" =~ ^([1-9][0-9]{2,4})x([1-9][0-9]{2,4})$ ]] || die "--size must be WxH in pixels, e.g. 900x650 (got '$SIZE')"
+WIDTH="${BASH_REMATCH[1]}"; HEIGHT="${BASH_REMATCH[2]}"
+[[ "$ZOOM" =~ ^[0-9]+([.][0-9]+)?$ ]] && [ "$ZOOM" != 0 ] || die "--zoom must be a positive number of seconds (got '$ZOOM')"
+[[ "$MAX_POINTS" =~ ^[1-9][0-9]*$ ]] && [ "$MAX_POINTS" -ge 2 ] || die "--max-points must be a whole number >= 2"
+
+[ -e "$RUN_DIR" ] || die "run directory '$RUN_DIR' does not exist"
+[ -d "$RUN_DIR" ] || die "'$RUN_DIR' is not a directory"
+missing=()
+for f in states.csv errors.csv status.csv mission.csv; do
+  [ -f "$RUN_DIR/$f" ] || missing+=("$f")
+done
+[ ${#missing[@]} -eq 0 ] || die "'$RUN_DIR' is not a complete run directory: missing ${missing[*]} (see ground_station/recorder.hpp)"
+command -v gnuplot >/dev/null 2>&1 || die "gnuplot not found: install it with deploy/setup.sh (package gnuplot-nox)"
+
+[ -n "$OUT" ] || OUT="$RUN_DIR/figures"
+mkdir -p "$OUT" || die "cannot create output directory '$OUT'"
+
+TMP="$(mktemp -d "${TMPDIR:-/tmp}/plot_run.XXXXXX")" || die "cannot create a temporary directory"
+trap 'rm -rf "$TMP"' EXIT
+
+# pngcairo (antialiased, transparency) when this gnuplot has it, else libgd png.
+if gnuplot -e "set terminal" 2>&1 | grep -qw pngcairo; then
+  TERMINAL="set terminal pngcairo size $WIDTH,$HEIGHT enhanced font 'sans,10' linewidth 1"
+  TRANSPARENT=1
+else
+  TERMINAL="set terminal png size $WIDTH,$HEIGHT enhanced font 'sans,10'"
+  TRANSPARENT=0
+  warn "gnuplot has no pngcairo terminal, using png (no transparency)"
+fi
+
+# Rows after the header line (0 for a missing or header-only file).
+data_rows() { awk 'NR > 1 && NF > 0 { n++ } END { print n + 0 }' "$1"; }
+
+# --- what the run is --------------------------------------------------------
+RUN_NAME="$(basename "$(cd "$RUN_DIR" && pwd)")"
+SCENARIO_NAME=""
+SETTLED_AT=""
+if [ -f "$RUN_DIR/summary.json" ]; then
+  SCENARIO_NAME="$(sed -n 's/^ *"scenario": *"\([^"]*\)".*/\1/p' "$RUN_DIR/summary.json" | head -1)"
+  SETTLED_AT="$(sed -n 's/^ *"settled_at_s": *\([-0-9.eE+]*\).*/\1/p' "$RUN_DIR/summary.json" | head -1)"
+fi
+LABEL="${SCENARIO_NAME:-$RUN_NAME}"
+# gnuplot's enhanced text treats _ ^ @ & { } as markup: escape them in free text.
+gp_text() { printf '%s' "$1" | sed -e 's/[\\]/\\\\\\\\/g' -e 's/[_^@&{}]/\\\\&/g' -e "s/'/''/g"; }
+LABEL_GP="$(gp_text "$LABEL")"
+
+# The outermost nested-saturation bound (= bound on |tau|) from the copied scenario.
+TAU_BOUND=""; BOUNDS_ORDER=""
+if [ -f "$RUN_DIR/scenario.yaml" ]; then
+  read -r TAU_BOUND BOUNDS_ORDER < <(awk '
+    /^[^ #]/ { in_ns = 0 }
+    /nested_saturation:/ { in_ns = 1; next }
+    in_ns && /^ *bounds:/ { s = $0; sub(/^[^[]*\[/, "", s); sub(/\].*/, "", s); n = split(s, b, /[ ,]+/);
+                            k = 0; for (i = 1; i <= n; i++) if (b[i] != "") v[++k] = b[i] }
+    in_ns && /^ *bounds_order:/ { o = $2 }
+    END { if (k == 0) exit; if (o == "") o = "b1_innermost"; print (o == "b1_outermost" ? v[1] : v[k]), o }
+  ' "$RUN_DIR/scenario.yaml")
+fi
+
+PALETTE="0x1f77b4, 0xd62728, 0x2ca02c, 0xff7f0e, 0x9467bd, 0x8c564b, 0xe377c2, 0x17becf, 0xbcbd22, 0x7f7f7f"
+NCOLORS=10
+PRODUCED=()
+
+# Runs a gnuplot script from $TMP; the PNG is written in $TMP and moved to $OUT
+# (so no user path has to be quoted inside gnuplot).
+run_gnuplot() {  # name
+  local name="$1"
+  if ! (cd "$TMP" && gnuplot "$name.gp" > "$name.gplog" 2>&1); then
+    echo "plot_run: gnuplot failed on $name.png:" >&2
+    sed 's/^/  /' "$TMP/$name.gplog" >&2
+    return 1
+  fi
+  [ -s "$TMP/$name.png" ] || { echo "plot_run: gnuplot wrote no $name.png" >&2; sed 's/^/  /' "$TMP/$name.gplog" >&2; return 1; }
+  mv -f "$TMP/$name.png" "$OUT/$name.png" || { echo "plot_run: cannot write $OUT/$name.png" >&2; return 1; }
+  PRODUCED+=("$OUT/$name.png")
+}
+FAILED=0
+
+# --- mission: leader, goals, obstacles --------------------------------------
+# goals.dat: revision x y (goal rows with a goal); goal_final.dat: the last one if it is set.
+# obst_final.dat / obst_prev.dat: x y radius of the last obstacle set / of earlier sets.
+awk -F, -v dir="$TMP" '
+  NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
+            if (!("item" in c) || !("revision" in c)) { print "mission.csv has no item/revision columns" > "/dev/stderr"; bad = 1; exit 3 }
+            next }
+  NF == 0 { next }
+  $c["item"] == "goal" { last_goal = ($c["goal_x"] != "") ? $c["goal_x"] " " $c["goal_y"] : ""
+                         if (last_goal != "") print $c["revision"], last_goal > (dir "/goals.dat") }
+  $c["item"] == "obstacle" { r = $c["revision"] + 0; n++; rev[n] = r; o[n] = $c["obstacle_x"] " " $c["obstacle_y"] " " $c["obstacle_radius"]
+                             if (r > maxrev) maxrev = r }
+  $c["item"] == "obstacles" { r = $c["revision"] + 0; if (r > maxrev) maxrev = r }
+  $c["item"] == "formation" { if (leader == "") leader = $c["leader"]
+                              if ($c["leader"] != leader && change == "") change = $1 }
+  END { if (bad) exit 3
+        printf "" > (dir "/obst_final.dat"); printf "" > (dir "/obst_prev.dat")
+        for (i = 1; i <= n; i++) print o[i] > (dir "/" (rev[i] == maxrev ? "obst_final.dat" : "obst_prev.dat"))
+        if (last_goal != "") print last_goal > (dir "/goal_final.dat")
+        print leader > (dir "/leader"); print change > (dir "/leader_change") }
+' "$RUN_DIR/mission.csv" || die "cannot read $RUN_DIR/mission.csv"
+LEADER="$(cat "$TMP/leader")"
+[ -z "$(cat "$TMP/leader_change")" ] || warn "the leader changes at t = $(cat "$TMP/leader_change") s; leader_controls.png shows the first leader, vehicle $LEADER"
+
+# --- (a) trajectories --------------------------------------------------------
+# traj.dat: one block per vehicle (sorted by id), "x y" rows, blocks split by two blank lines.
+# ends.dat: order id x0 y0 xf yf.
+STATE_ROWS=$(data_rows "$RUN_DIR/states.csv")
+if [ "$STATE_ROWS" -eq 0 ]; then
+  warn "states.csv has no rows: skipping trajectories.png"
+else
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
+                     if (!("t" in c) || !("id" in c) || !("x" in c) || !("y" in c)) { print "states.csv lacks t/id/x/y columns" > "/dev/stderr"; exit 3 }
+                     next }
+           NF > 1 && $c["x"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ && $c["y"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ {
+             print $c["id"], $c["t"], $c["x"], $c["y"] }' "$RUN_DIR/states.csv" \
+    | sort -s -k1,1n -k2,2g > "$TMP/states_sorted" || die "cannot read $RUN_DIR/states.csv"
+  awk -v maxp="$MAX_POINTS" -v dir="$TMP" '
+    NR == FNR { cnt[$1]++; next }
+    $1 != id { if (id != "") { if (lastkept != lastrow) print lastrow > (dir "/traj.dat"); print xf_line(); printf "\n\n" > (dir "/traj.dat") }
+               id = $1; k++; i = 0; step = int((cnt[id] + maxp - 2) / (maxp - 1)); if (step < 1) step = 1
+               x0 = $3; y0 = $4; lastkept = "" }
+    { row = $3 " " $4; if (i % step == 0) { print row > (dir "/traj.dat"); lastkept = row } ; lastrow = row; xl = $3; yl = $4; i++
+      if (!init || $3 < xmin) xmin = $3; if (!init || $3 > xmax) xmax = $3
+      if (!init || $4 < ymin) ymin = $4; if (!init || $4 > ymax) ymax = $4; init = 1 }
+    function xf_line() { print k - 1, id, x0, y0, xl, yl > (dir "/ends.dat"); return "" }
+    END { if (id != "") { if (lastkept != lastrow) print lastrow > (dir "/traj.dat"); xf_line() }
+          print xmin, xmax, ymin, ymax > (dir "/traj_range") }
+  ' "$TMP/states_sorted" "$TMP/states_sorted"
+  # Note: xf_line() prints nothing to stdout that matters; the empty line it returns is discarded below.
+  NV=$(wc -l < "$TMP/ends.dat")
+
+  # Plot range: paths, goals and obstacle discs, padded; equal scale via "size ratio -1".
+  read -r XMIN XMAX YMIN YMAX < <(cat "$TMP/traj_range"; true)
+  read -r XMIN XMAX YMIN YMAX < <(awk -v a="$XMIN" -v b="$XMAX" -v c="$YMIN" -v d="$YMAX" '
+    FILENAME ~ /goals.dat$/ { x = $2; y = $3; if (x < a) a = x; if (x > b) b = x; if (y < c) c = y; if (y > d) d = y; next }
+    { r = $3; if ($1 - r < a) a = $1 - r; if ($1 + r > b) b = $1 + r; if ($2 - r < c) c = $2 - r; if ($2 + r > d) d = $2 + r }
+    END { s = (b - a > d - c) ? b - a : d - c; p = 0.06 * s; if (p < 0.3) p = 0.3
+          printf "%.6g %.6g %.6g %.6g\n", a - p, b + p, c - p, d + p }
+  ' "$TMP/goals.dat" "$TMP/obst_final.dat" "$TMP/obst_prev.dat" 2>/dev/null || echo "$XMIN $XMAX $YMIN $YMAX")
+  [ -f "$TMP/goals.dat" ] || : > "$TMP/goals.dat"
+
+  # Final formation: dashed lines between the final positions of the errors.csv pairs (small swarms only).
+  head -1 "$RUN_DIR/errors.csv" | tr ',' '\n' | awk -F_ '/^e_[0-9]+_[0-9]+$/ { print $2, $3 }' > "$TMP/pairs"
+  : > "$TMP/edges.dat"
+  if [ "$(wc -l < "$TMP/pairs")" -le 15 ]; then
+    awk 'NR == FNR { x[$2] = $5; y[$2] = $6; next } ($1 in x) && ($2 in x) { print x[$1], y[$1]; print x[$2], y[$2]; print "" }' \
+      "$TMP/ends.dat" "$TMP/pairs" > "$TMP/edges.dat"
+  fi
+
+  {
+    echo "$TERMINAL"
+    echo "set output 'trajectories.png'"
+    echo "array C[$NCOLORS] = [$PALETTE]"
+    echo "set title 'Trajectories in the x-y plane: $LABEL_GP' font ',12'"
+    echo "set xlabel 'x (m)'; set ylabel 'y (m)'"
+    echo "set size ratio -1"
+    echo "set xrange [$XMIN:$XMAX]; set yrange [$YMIN:$YMAX]"
+    echo "set grid lc rgb '#dddddd'"
+    echo "set key outside right top samplen 2 spacing 1.1 font ',9'"
+    if [ "$TRANSPARENT" -eq 1 ]; then
+      echo "set style fill transparent solid 0.30 border"
+      PREV_FILL="fs transparent solid 0.12 border lc rgb '#aaaaaa'"
+    else
+      echo "set style fill solid 0.5 border"
+      PREV_FILL="fs empty border lc rgb '#bbbbbb'"
+    fi
+    printf "plot "
+    [ -s "$TMP/obst_prev.dat" ] && printf "'obst_prev.dat' using 1:2:3 with circles %s dt 2 title 'obstacle (earlier)', \\\\\n  " "$PREV_FILL"
+    [ -s "$TMP/obst_final.dat" ] && printf "'obst_final.dat' using 1:2:3 with circles lc rgb '#606060' title 'obstacle', \\\\\n  "
+    [ -s "$TMP/edges.dat" ] && printf "'edges.dat' using 1:2 with lines lc rgb '#888888' dt 3 lw 1 title 'final formation', \\\\\n  "
+    awk -v leader="$LEADER" -v nc="$NCOLORS" '{
+      t = "vehicle " $2 ($2 == leader ? " (leader)" : "")
+      dt = 1 + int($1 / nc)
+      printf "'"'"'traj.dat'"'"' index %d using 1:2 with lines lw 1.6 dt %d lc rgb C[%d] title '"'"'%s'"'"', \\\n  ", $1, dt, ($1 % nc) + 1, t }' "$TMP/ends.dat"
+    echo "'ends.dat' using 3:4:(C[int(\$1) % $NCOLORS + 1]) with points pt 2 ps 1.6 lw 2 lc rgb variable notitle, \\"
+    echo "  'ends.dat' using 5:6:(C[int(\$1) % $NCOLORS + 1]) with points pt 7 ps 1.9 lc rgb variable notitle, \\"
+    echo "  'ends.dat' using 5:6 with points pt 6 ps 1.9 lw 1 lc rgb 'black' notitle, \\"
+    [ -s "$TMP/goals.dat" ] && [ "$(wc -l < "$TMP/goals.dat")" -gt 1 ] && echo "  'goals.dat' using 2:3 with points pt 3 ps 2.2 lw 1.5 lc rgb '#c8a000' title 'goal (earlier)', \\"
+    [ -s "$TMP/goal_final.dat" ] && echo "  'goal_final.dat' using 1:2 with points pt 3 ps 3.2 lw 2.5 lc rgb 'black' title 'goal', \\"
+    echo "  keyentry with points pt 2 ps 1.6 lw 2 lc rgb 'black' title 'start', \\"
+    echo "  keyentry with points pt 7 ps 1.9 lc rgb 'black' title 'final position'"
+  } > "$TMP/trajectories.gp"
+  run_gnuplot trajectories || FAILED=1
+fi
+
+# --- (b) pair errors ---------------------------------------------------------
+ERROR_ROWS=$(data_rows "$RUN_DIR/errors.csv")
+if [ "$ERROR_ROWS" -eq 0 ]; then
+  warn "errors.csv has no rows: skipping pair_errors.png and summary_metrics.png"
+else
+  # "column i j" for every e_I_J column, in header order.
+  head -1 "$RUN_DIR/errors.csv" | tr -d '\r' | tr ',' '\n' | awk -F_ '/^e_[0-9]+_[0-9]+$/ { print NR, $2, $3 }' > "$TMP/pair_cols"
+  NPAIRS=$(wc -l < "$TMP/pair_cols")
+  TCOL=$(head -1 "$RUN_DIR/errors.csv" | tr -d '\r' | tr ',' '\n' | awk '$0 == "t" { print NR; exit }')
+  [ -n "$TCOL" ] || die "errors.csv has no t column"
+  ln -s "$(cd "$RUN_DIR" && pwd)/errors.csv" "$TMP/errors.csv"
+  if [ "$NPAIRS" -eq 0 ]; then
+    warn "errors.csv has no e_I_J columns: skipping pair_errors.png"
+  else
+    {
+      echo "$TERMINAL"
+      echo "set output 'pair_errors.png'"
+      echo "array C[$NCOLORS] = [$PALETTE]"
+      echo "set datafile separator ','"
+      echo "set title 'Distance errors L̃_{ij} = L_{ij,d} − L_{ij}: $LABEL_GP' font ',12'"
+      echo "set xlabel 't (s)'; set ylabel 'L̃_{ij} (m)'"
+      echo "set grid lc rgb '#dddddd'"
+      echo "set key outside right top font ',9'"
+      echo "set xrange [*:*] noextend"
+      if [ -n "$SETTLED_AT" ] && [ "$SETTLED_AT" != "null" ]; then
+        echo "set arrow from $SETTLED_AT, graph 0 to $SETTLED_AT, graph 1 nohead lc rgb '#999999' dt 4"
+        echo "set label 'settled at $SETTLED_AT s' at $SETTLED_AT, graph 0.97 left offset 0.5,0 font ',9' tc rgb '#666666'"
+      fi
+      printf "plot "
+      if [ "$NPAIRS" -le 12 ]; then
+        awk -v t="$TCOL" -v nc="$NCOLORS" '{ k = NR - 1
+          printf "'"'"'errors.csv'"'"' using %d:%d every ::1 with lines lw 1.5 dt %d lc rgb C[%d] title '"'"'L̃_{%s,%s}'"'"', \\\n  ", t, $1, 1 + int(k / nc), (k % nc) + 1, $2, $3 }' "$TMP/pair_cols"
+      else
+        awk -v t="$TCOL" -v nc="$NCOLORS" '{ k = NR - 1
+          printf "'"'"'errors.csv'"'"' using %d:%d every ::1 with lines lw 0.8 lc rgb C[%d] notitle, \\\n  ", t, $1, (k % nc) + 1 }' "$TMP/pair_cols"
+        echo "keyentry with lines lw 0.8 lc rgb C[1] title '$NPAIRS pairs (one line each)', \\"
+        printf "  "
+      fi
+      echo "0 with lines lc rgb 'black' lw 1 dt 2 title 'zero'"
+    } > "$TMP/pair_errors.gp"
+    run_gnuplot pair_errors || FAILED=1
+  fi
+
+  # --- (d) summary metrics (log scale) ---------------------------------------
+  read -r MAXC RMSC GOALC < <(head -1 "$RUN_DIR/errors.csv" | tr -d '\r' | tr ',' '\n' | awk '
+    $0 == "max_error" { m = NR } $0 == "rms_error" { r = NR } $0 == "goal_error" { g = NR }
+    END { print (m ? m : 0), (r ? r : 0), (g ? g : 0) }')
+  if [ "$MAXC" -eq 0 ] && [ "$GOALC" -eq 0 ]; then
+    warn "errors.csv has no max_error/goal_error columns: skipping summary_metrics.png"
+  else
+    {
+      echo "$TERMINAL"
+      echo "set output 'summary_metrics.png'"
+      echo "set datafile separator ','"
+      echo "set title 'Formation and goal error: $LABEL_GP' font ',12'"
+      echo "set xlabel 't (s)'; set ylabel 'error (m), log scale'"
+      echo "set logscale y; set format y '10^{%T}'"
+      echo "set grid lc rgb '#dddddd'; set grid mytics"
+      echo "set key outside right top font ',9'"
+      echo "set xrange [*:*] noextend"
+      echo "pos(v) = (v > 0 ? v : NaN)"
+      if [ -n "$SETTLED_AT" ] && [ "$SETTLED_AT" != "null" ]; then
+        echo "set arrow from $SETTLED_AT, graph 0 to $SETTLED_AT, graph 1 nohead lc rgb '#999999' dt 4"
+        echo "set label 'settled at $SETTLED_AT s' at $SETTLED_AT, graph 0.97 left offset 0.5,0 font ',9' tc rgb '#666666'"
+      fi
+      printf "plot "
+      [ "$MAXC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every ::1 with lines lw 1.6 lc rgb '#d62728' title 'max pair error |L̃|', \\\\\n  " "$TCOL" "$MAXC"
+      [ "$RMSC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every ::1 with lines lw 1.2 lc rgb '#ff9896' title 'rms pair error', \\\\\n  " "$TCOL" "$RMSC"
+      [ "$GOALC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every ::1 with lines lw 1.6 lc rgb '#1f77b4' title 'goal error (leader)', \\\\\n  " "$TCOL" "$GOALC"
+      echo "0.1 with lines lc rgb '#555555' dt 2 title '0.1 m', 0.05 with lines lc rgb '#555555' dt 3 title '0.05 m'"
+    } > "$TMP/summary_metrics.gp"
+    run_gnuplot summary_metrics || FAILED=1
+  fi
+fi
+
+# --- (c) leader controls -----------------------------------------------------
+if [ "$(data_rows "$RUN_DIR/status.csv")" -eq 0 ]; then
+  warn "status.csv has no rows: skipping leader_controls.png"
+elif [ -z "$LEADER" ]; then
+  warn "mission.csv has no formation row with a leader: skipping leader_controls.png"
+else
+  awk -F, -v id="$LEADER" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
+                                     if (!("tau_theta" in c) || !("tau_phi" in c) || !("id" in c) || !("t" in c)) { print "status.csv lacks t/id/tau_theta/tau_phi columns" > "/dev/stderr"; exit 3 }
+                                     next }
+                           $c["id"] == id { print $c["t"], $c["tau_theta"], $c["tau_phi"] }' "$RUN_DIR/status.csv" \
+    | sort -s -k1,1g > "$TMP/leader.dat" || die "cannot read $RUN_DIR/status.csv"
+  if [ ! -s "$TMP/leader.dat" ]; then
+    warn "status.csv has no rows for the leader, vehicle $LEADER: skipping leader_controls.png"
+  else
+    read -r T0 T1 < <(awk 'NR == 1 { a = $1 } { b = $1 } END { print a, b }' "$TMP/leader.dat")
+    ZEND=$(awk -v a="$T0" -v z="$ZOOM" -v b="$T1" 'BEGIN { e = a + z; if (e > b) e = b; if (e <= a) e = a + 1; print e }')
+    {
+      echo "$TERMINAL"
+      echo "set output 'leader_controls.png'"
+      echo "set multiplot layout 2,2 columns title 'Control inputs of the leader (vehicle $LEADER): $LABEL_GP' font ',12'"
+      echo "set grid lc rgb '#dddddd'"
+      echo "set key top right font ',9' opaque"
+      echo "set xlabel 't (s)'"
+      if [ -n "$TAU_BOUND" ]; then
+        echo "set arrow 1 from graph 0, first $TAU_BOUND to graph 1, first $TAU_BOUND nohead lc rgb '#888888' dt 2"
+        echo "set arrow 2 from graph 0, first -$TAU_BOUND to graph 1, first -$TAU_BOUND nohead lc rgb '#888888' dt 2"
+        BOUND_KEY=", keyentry with lines lc rgb '#888888' dt 2 title '±$TAU_BOUND rad/s² (outermost bound, $(gp_text "$BOUNDS_ORDER"))'"
+        echo "set yrange [-$TAU_BOUND*1.25:$TAU_BOUND*1.25]"
+      else
+        BOUND_KEY=""
+      fi
+      for axis in theta phi; do
+        col=2; color="#1f77b4"; name="τ_θ (pitch, eq. 49)"; [ $axis = phi ] && { col=3; color="#d62728"; name="τ_φ (roll, eq. 57)"; }
+        echo "set ylabel '$name (rad/s²)'"
+        echo "set title 'whole run' font ',10'"
+        echo "set xrange [$T0:$T1]"
+        echo "plot 'leader.dat' using 1:$col with lines lw 1.3 lc rgb '$color' title '$name'$BOUND_KEY"
+        echo "set title 'first $(awk -v a="$T0" -v b="$ZEND" 'BEGIN { printf "%g", b - a }') s' font ',10'"
+        echo "set xrange [$T0:$ZEND]"
+        echo "plot 'leader.dat' using 1:$col with lines lw 1.5 lc rgb '$color' title '$name'$BOUND_KEY"
+      done
+      echo "unset multiplot"
+    } > "$TMP/leader_controls.gp"
+    run_gnuplot leader_controls || FAILED=1
+  fi
+fi
+
+for f in "${PRODUCED[@]}"; do echo "plot_run: wrote $f"; done
+[ ${#PRODUCED[@]} -gt 0 ] || { echo "plot_run: no figure could be drawn from '$RUN_DIR'" >&2; exit 1; }
+exit $FAILED

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The whole test suite on a fresh Debian 12 machine: install what is needed,
+# build everything (-j2) and run ctest (unit, functional, multi-process,
+# closed-loop and fuzz tiers; each test on its own DDS domain id).
+# Extra arguments go to ctest, e.g. -L unit or -R Lockstep.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+"$ROOT/deploy/setup.sh"
+BUILD="${SWARM_BUILD_DIR:-$ROOT/build}"
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+fi
+cmake --build "$BUILD" -j2
+cd "$BUILD"
+ctest --output-on-failure -j2 --timeout 600 "$@"
