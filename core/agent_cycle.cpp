@@ -23,7 +23,8 @@ AgentCycleResult agent_cycle(VehicleId self, const std::vector<VehicleSnapshot>&
   }
   if (!me) return out;
   out.self_found = true;
-  out.forces = total_force(me->state.position.head<2>(), neighbours, formation, goal, obstacles, config.obstacle);
+  out.forces = total_force(me->state.position.head<2>(), neighbours, formation, goal, obstacles, config.obstacle,
+                           config.vehicle_barrier);
   out.command = position_control(me->state, out.forces.total, config);
   return out;
 }

@@ -357,7 +357,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     }
 
     if (const YAML::Node c = root["controller"]) {
-      check_keys(c, "controller", {"altitude_setpoint_m", "nested_saturation", "altitude", "yaw", "obstacle"});
+      check_keys(c, "controller", {"altitude_setpoint_m", "nested_saturation", "altitude", "yaw", "obstacle", "vehicle_barrier"});
       s.controller.altitude_setpoint = get_positive(c, "altitude_setpoint_m", "controller", s.controller.altitude_setpoint);
       if (c["nested_saturation"]) parse_saturation(c["nested_saturation"], "controller.nested_saturation", s.controller.position);
       if (const YAML::Node a = c["altitude"]) {
@@ -378,6 +378,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
         s.controller.obstacle.influence_distance = get_positive(o, "influence_distance_m", "controller.obstacle", s.controller.obstacle.influence_distance);
         s.controller.obstacle.max_force = get_positive(o, "max_force_m", "controller.obstacle", s.controller.obstacle.max_force);
       }
+    }
+    if (const YAML::Node c = root["controller"]; c && c["vehicle_barrier"]) {
+      const YAML::Node b = c["vehicle_barrier"];
+      check_keys(b, "controller.vehicle_barrier", {"k_rep", "max_force_m"});
+      s.controller.vehicle_barrier.k_rep = get_non_negative(b, "k_rep", "controller.vehicle_barrier", s.controller.vehicle_barrier.k_rep);
+      s.controller.vehicle_barrier.max_force = get_positive(b, "max_force_m", "controller.vehicle_barrier", s.controller.vehicle_barrier.max_force);
     }
     s.world.failsafe = s.controller;
 

@@ -19,7 +19,8 @@ usage: deploy/plot_run.sh RUN_DIR [options]
                     summary.json and scenario.yaml are used when present)
   --out DIR         where the PNG files go (default RUN_DIR/figures)
   --size WxH        image size in pixels (default 900x650)
-  --zoom S          length of the zoomed first window of leader_controls.png, s (default 10)
+  --zoom S          length of the zoomed first window of leader_controls.png, s (default 5)
+  --terminal T      pngcairo or png (default: pngcairo when gnuplot has it, else png)
   --max-points N    at most N points per vehicle path (default 5000; the last point is kept)
   -h, --help        this text
 
@@ -31,13 +32,14 @@ TXT
 die() { echo "plot_run: $*" >&2; exit 2; }
 warn() { echo "plot_run: warning: $*" >&2; }
 
-RUN_DIR=""; OUT=""; SIZE="900x650"; ZOOM=10; MAX_POINTS=5000
+RUN_DIR=""; OUT=""; SIZE="900x650"; ZOOM=5; TERM_CHOICE=""; MAX_POINTS=5000
 while [ $# -gt 0 ]; do
   case "$1" in
     -h|--help) usage; exit 0;;
     --out) [ $# -ge 2 ] || die "--out needs a directory"; OUT="$2"; shift 2;;
     --size) [ $# -ge 2 ] || die "--size needs WxH"; SIZE="$2"; shift 2;;
     --zoom) [ $# -ge 2 ] || die "--zoom needs seconds"; ZOOM="$2"; shift 2;;
+    --terminal) [ $# -ge 2 ] || die "--terminal needs pngcairo or png"; TERM_CHOICE="$2"; shift 2;;
     --max-points) [ $# -ge 2 ] || die "--max-points needs a number"; MAX_POINTS="$2"; shift 2;;
     -*) die "unknown option '$1' (see --help)";;
     *) [ -z "$RUN_DIR" ] || die "only one RUN_DIR, got '$RUN_DIR' and '$1'"; RUN_DIR="$1"; shift;;
@@ -65,13 +67,19 @@ TMP="$(mktemp -d "${TMPDIR:-/tmp}/plot_run.XXXXXX")" || die "cannot create a tem
 trap 'rm -rf "$TMP"' EXIT
 
 # pngcairo (antialiased, transparency) when this gnuplot has it, else libgd png.
-if gnuplot -e "set terminal" 2>&1 | grep -qw pngcairo; then
+case "$TERM_CHOICE" in
+  "") if gnuplot -e "set terminal" 2>&1 | grep -qw pngcairo; then TERM_CHOICE=pngcairo; else TERM_CHOICE=png
+        warn "gnuplot has no pngcairo terminal, using png (no transparency)"; fi;;
+  pngcairo) gnuplot -e "set terminal" 2>&1 | grep -qw pngcairo || die "this gnuplot has no pngcairo terminal (try --terminal png)";;
+  png) ;;
+  *) die "--terminal must be pngcairo or png (got '$TERM_CHOICE')";;
+esac
+if [ "$TERM_CHOICE" = pngcairo ]; then
   TERMINAL="set terminal pngcairo size $WIDTH,$HEIGHT enhanced font 'sans,10' linewidth 1"
   TRANSPARENT=1
 else
   TERMINAL="set terminal png size $WIDTH,$HEIGHT enhanced font 'sans,10'"
   TRANSPARENT=0
-  warn "gnuplot has no pngcairo terminal, using png (no transparency)"
 fi
 
 # Rows after the header line (0 for a missing or header-only file).
@@ -87,7 +95,7 @@ if [ -f "$RUN_DIR/summary.json" ]; then
 fi
 LABEL="${SCENARIO_NAME:-$RUN_NAME}"
 # gnuplot's enhanced text treats _ ^ @ & { } as markup: escape them in free text.
-gp_text() { printf '%s' "$1" | sed -e 's/[\\]/\\\\\\\\/g' -e 's/[_^@&{}]/\\\\&/g' -e "s/'/''/g"; }
+gp_text() { printf '%s' "$1" | sed -e 's/[_^@&{}]/\\&/g' -e "s/'/''/g"; }
 LABEL_GP="$(gp_text "$LABEL")"
 
 # The outermost nested-saturation bound (= bound on |tau|) from the copied scenario.
@@ -159,30 +167,39 @@ else
            NF > 1 && $c["x"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ && $c["y"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ {
              print $c["id"], $c["t"], $c["x"], $c["y"] }' "$RUN_DIR/states.csv" \
     | sort -s -k1,1n -k2,2g > "$TMP/states_sorted" || die "cannot read $RUN_DIR/states.csv"
-  awk -v maxp="$MAX_POINTS" -v dir="$TMP" '
+  awk -v maxp="$MAX_POINTS" -v traj="$TMP/traj.dat" -v ends="$TMP/ends.dat" -v range="$TMP/traj_range" '
+    function finish() {
+      if (kept != last) print last > traj
+      print k - 1, cur, x0, y0, xl, yl > ends
+      printf "\n\n" > traj
+    }
     NR == FNR { cnt[$1]++; next }
-    $1 != id { if (id != "") { if (lastkept != lastrow) print lastrow > (dir "/traj.dat"); print xf_line(); printf "\n\n" > (dir "/traj.dat") }
-               id = $1; k++; i = 0; step = int((cnt[id] + maxp - 2) / (maxp - 1)); if (step < 1) step = 1
-               x0 = $3; y0 = $4; lastkept = "" }
-    { row = $3 " " $4; if (i % step == 0) { print row > (dir "/traj.dat"); lastkept = row } ; lastrow = row; xl = $3; yl = $4; i++
+    !started || $1 != cur {
+      if (started) finish()
+      cur = $1; started = 1; k++; i = 0; kept = ""
+      step = int((cnt[cur] + maxp - 2) / (maxp - 1)); if (step < 1) step = 1
+      x0 = $3; y0 = $4
+    }
+    {
+      row = $3 " " $4
+      if (i % step == 0) { print row > traj; kept = row }
+      last = row; xl = $3; yl = $4; i++
       if (!init || $3 < xmin) xmin = $3; if (!init || $3 > xmax) xmax = $3
-      if (!init || $4 < ymin) ymin = $4; if (!init || $4 > ymax) ymax = $4; init = 1 }
-    function xf_line() { print k - 1, id, x0, y0, xl, yl > (dir "/ends.dat"); return "" }
-    END { if (id != "") { if (lastkept != lastrow) print lastrow > (dir "/traj.dat"); xf_line() }
-          print xmin, xmax, ymin, ymax > (dir "/traj_range") }
+      if (!init || $4 < ymin) ymin = $4; if (!init || $4 > ymax) ymax = $4; init = 1
+    }
+    END { if (started) finish(); print xmin, xmax, ymin, ymax > range }
   ' "$TMP/states_sorted" "$TMP/states_sorted"
-  # Note: xf_line() prints nothing to stdout that matters; the empty line it returns is discarded below.
   NV=$(wc -l < "$TMP/ends.dat")
 
   # Plot range: paths, goals and obstacle discs, padded; equal scale via "size ratio -1".
-  read -r XMIN XMAX YMIN YMAX < <(cat "$TMP/traj_range"; true)
+  read -r XMIN XMAX YMIN YMAX < "$TMP/traj_range"
+  touch "$TMP/goals.dat"
   read -r XMIN XMAX YMIN YMAX < <(awk -v a="$XMIN" -v b="$XMAX" -v c="$YMIN" -v d="$YMAX" '
     FILENAME ~ /goals.dat$/ { x = $2; y = $3; if (x < a) a = x; if (x > b) b = x; if (y < c) c = y; if (y > d) d = y; next }
     { r = $3; if ($1 - r < a) a = $1 - r; if ($1 + r > b) b = $1 + r; if ($2 - r < c) c = $2 - r; if ($2 + r > d) d = $2 + r }
     END { s = (b - a > d - c) ? b - a : d - c; p = 0.06 * s; if (p < 0.3) p = 0.3
           printf "%.6g %.6g %.6g %.6g\n", a - p, b + p, c - p, d + p }
-  ' "$TMP/goals.dat" "$TMP/obst_final.dat" "$TMP/obst_prev.dat" 2>/dev/null || echo "$XMIN $XMAX $YMIN $YMAX")
-  [ -f "$TMP/goals.dat" ] || : > "$TMP/goals.dat"
+  ' "$TMP/goals.dat" "$TMP/obst_final.dat" "$TMP/obst_prev.dat")
 
   # Final formation: dashed lines between the final positions of the errors.csv pairs (small swarms only).
   head -1 "$RUN_DIR/errors.csv" | tr ',' '\n' | awk -F_ '/^e_[0-9]+_[0-9]+$/ { print $2, $3 }' > "$TMP/pairs"
@@ -209,21 +226,27 @@ else
       echo "set style fill solid 0.5 border"
       PREV_FILL="fs empty border lc rgb '#bbbbbb'"
     fi
+    # Drawing order = layering (obstacles under paths, final markers on top); the key
+    # lists the vehicles first, then the markers, then the obstacles.
     printf "plot "
-    [ -s "$TMP/obst_prev.dat" ] && printf "'obst_prev.dat' using 1:2:3 with circles %s dt 2 title 'obstacle (earlier)', \\\\\n  " "$PREV_FILL"
-    [ -s "$TMP/obst_final.dat" ] && printf "'obst_final.dat' using 1:2:3 with circles lc rgb '#606060' title 'obstacle', \\\\\n  "
-    [ -s "$TMP/edges.dat" ] && printf "'edges.dat' using 1:2 with lines lc rgb '#888888' dt 3 lw 1 title 'final formation', \\\\\n  "
+    [ -s "$TMP/obst_prev.dat" ] && printf "'obst_prev.dat' using 1:2:3 with circles %s dt 2 notitle, \\\\\n  " "$PREV_FILL"
+    [ -s "$TMP/obst_final.dat" ] && printf "'obst_final.dat' using 1:2:3 with circles lc rgb '#606060' notitle, \\\\\n  "
+    [ -s "$TMP/edges.dat" ] && printf "'edges.dat' using 1:2 with lines lc rgb '#888888' dt 3 lw 1 notitle, \\\\\n  "
     awk -v leader="$LEADER" -v nc="$NCOLORS" '{
       t = "vehicle " $2 ($2 == leader ? " (leader)" : "")
       dt = 1 + int($1 / nc)
       printf "'"'"'traj.dat'"'"' index %d using 1:2 with lines lw 1.6 dt %d lc rgb C[%d] title '"'"'%s'"'"', \\\n  ", $1, dt, ($1 % nc) + 1, t }' "$TMP/ends.dat"
+    [ -s "$TMP/goals.dat" ] && [ "$(wc -l < "$TMP/goals.dat")" -gt 1 ] && echo "'goals.dat' using 2:3 with points pt 3 ps 2.2 lw 1.5 lc rgb '#c8a000' title 'goal (earlier)', \\"
+    [ -s "$TMP/goal_final.dat" ] && echo "'goal_final.dat' using 1:2 with points pt 3 ps 3.4 lw 2.5 lc rgb 'black' title 'goal', \\"
     echo "'ends.dat' using 3:4:(C[int(\$1) % $NCOLORS + 1]) with points pt 2 ps 1.6 lw 2 lc rgb variable notitle, \\"
     echo "  'ends.dat' using 5:6:(C[int(\$1) % $NCOLORS + 1]) with points pt 7 ps 1.9 lc rgb variable notitle, \\"
     echo "  'ends.dat' using 5:6 with points pt 6 ps 1.9 lw 1 lc rgb 'black' notitle, \\"
-    [ -s "$TMP/goals.dat" ] && [ "$(wc -l < "$TMP/goals.dat")" -gt 1 ] && echo "  'goals.dat' using 2:3 with points pt 3 ps 2.2 lw 1.5 lc rgb '#c8a000' title 'goal (earlier)', \\"
-    [ -s "$TMP/goal_final.dat" ] && echo "  'goal_final.dat' using 1:2 with points pt 3 ps 3.2 lw 2.5 lc rgb 'black' title 'goal', \\"
     echo "  keyentry with points pt 2 ps 1.6 lw 2 lc rgb 'black' title 'start', \\"
-    echo "  keyentry with points pt 7 ps 1.9 lc rgb 'black' title 'final position'"
+    printf "  keyentry with points pt 7 ps 1.9 lc rgb 'black' title 'final position'"
+    [ -s "$TMP/edges.dat" ] && printf ", \\\\\n  keyentry with lines lc rgb '#888888' dt 3 lw 1 title 'final formation'"
+    [ -s "$TMP/obst_final.dat" ] && printf ", \\\\\n  keyentry with boxes lc rgb '#606060' title 'obstacle (true radius)'"
+    [ -s "$TMP/obst_prev.dat" ] && printf ", \\\\\n  keyentry with boxes %s dt 2 title 'obstacle (earlier)'" "$PREV_FILL"
+    echo
   } > "$TMP/trajectories.gp"
   run_gnuplot trajectories || FAILED=1
 fi
@@ -259,10 +282,10 @@ else
       printf "plot "
       if [ "$NPAIRS" -le 12 ]; then
         awk -v t="$TCOL" -v nc="$NCOLORS" '{ k = NR - 1
-          printf "'"'"'errors.csv'"'"' using %d:%d every ::1 with lines lw 1.5 dt %d lc rgb C[%d] title '"'"'L̃_{%s,%s}'"'"', \\\n  ", t, $1, 1 + int(k / nc), (k % nc) + 1, $2, $3 }' "$TMP/pair_cols"
+          printf "'"'"'errors.csv'"'"' using %d:%d with lines lw 1.5 dt %d lc rgb C[%d] title '"'"'L̃_{%s,%s}'"'"', \\\n  ", t, $1, 1 + int(k / nc), (k % nc) + 1, $2, $3 }' "$TMP/pair_cols"
       else
         awk -v t="$TCOL" -v nc="$NCOLORS" '{ k = NR - 1
-          printf "'"'"'errors.csv'"'"' using %d:%d every ::1 with lines lw 0.8 lc rgb C[%d] notitle, \\\n  ", t, $1, (k % nc) + 1 }' "$TMP/pair_cols"
+          printf "'"'"'errors.csv'"'"' using %d:%d with lines lw 0.8 lc rgb C[%d] notitle, \\\n  ", t, $1, (k % nc) + 1 }' "$TMP/pair_cols"
         echo "keyentry with lines lw 0.8 lc rgb C[1] title '$NPAIRS pairs (one line each)', \\"
         printf "  "
       fi
@@ -294,9 +317,9 @@ else
         echo "set label 'settled at $SETTLED_AT s' at $SETTLED_AT, graph 0.97 left offset 0.5,0 font ',9' tc rgb '#666666'"
       fi
       printf "plot "
-      [ "$MAXC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every ::1 with lines lw 1.6 lc rgb '#d62728' title 'max pair error |L̃|', \\\\\n  " "$TCOL" "$MAXC"
-      [ "$RMSC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every ::1 with lines lw 1.2 lc rgb '#ff9896' title 'rms pair error', \\\\\n  " "$TCOL" "$RMSC"
-      [ "$GOALC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every ::1 with lines lw 1.6 lc rgb '#1f77b4' title 'goal error (leader)', \\\\\n  " "$TCOL" "$GOALC"
+      [ "$MAXC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) with lines lw 1.6 lc rgb '#d62728' title 'max pair error |L̃|', \\\\\n  " "$TCOL" "$MAXC"
+      [ "$RMSC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) with lines lw 1.2 lc rgb '#ff9896' title 'rms pair error', \\\\\n  " "$TCOL" "$RMSC"
+      [ "$GOALC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) with lines lw 1.6 lc rgb '#1f77b4' title 'goal error (leader)', \\\\\n  " "$TCOL" "$GOALC"
       echo "0.1 with lines lc rgb '#555555' dt 2 title '0.1 m', 0.05 with lines lc rgb '#555555' dt 3 title '0.05 m'"
     } > "$TMP/summary_metrics.gp"
     run_gnuplot summary_metrics || FAILED=1
@@ -322,27 +345,27 @@ else
     {
       echo "$TERMINAL"
       echo "set output 'leader_controls.png'"
-      echo "set multiplot layout 2,2 columns title 'Control inputs of the leader (vehicle $LEADER): $LABEL_GP' font ',12'"
+      echo "set multiplot layout 2,2 rowsfirst margins 0.08,0.98,0.1,0.9 spacing 0.08,0.13 title 'Control inputs of the leader (vehicle $LEADER): $LABEL_GP' font ',12'"
       echo "set grid lc rgb '#dddddd'"
       echo "set key top right font ',9' opaque"
       echo "set xlabel 't (s)'"
       if [ -n "$TAU_BOUND" ]; then
-        echo "set arrow 1 from graph 0, first $TAU_BOUND to graph 1, first $TAU_BOUND nohead lc rgb '#888888' dt 2"
-        echo "set arrow 2 from graph 0, first -$TAU_BOUND to graph 1, first -$TAU_BOUND nohead lc rgb '#888888' dt 2"
-        BOUND_KEY=", keyentry with lines lc rgb '#888888' dt 2 title '±$TAU_BOUND rad/s² (outermost bound, $(gp_text "$BOUNDS_ORDER"))'"
-        echo "set yrange [-$TAU_BOUND*1.25:$TAU_BOUND*1.25]"
+        BOUND_PLOT=", $TAU_BOUND with lines lc rgb '#888888' dt 2 title '±$TAU_BOUND bound', -$TAU_BOUND with lines lc rgb '#888888' dt 2 notitle"
+        echo "set label 1 'dashed: ±$TAU_BOUND rad/s², the outermost saturation bound ($(gp_text "$BOUNDS_ORDER")), which bounds |τ|' at screen 0.5, screen 0.015 center font ',9' tc rgb '#555555'"
       else
-        BOUND_KEY=""
+        BOUND_PLOT=""
       fi
+      echo "set offsets 0, 0, graph 0.3, graph 0.06"
       for axis in theta phi; do
-        col=2; color="#1f77b4"; name="τ_θ (pitch, eq. 49)"; [ $axis = phi ] && { col=3; color="#d62728"; name="τ_φ (roll, eq. 57)"; }
-        echo "set ylabel '$name (rad/s²)'"
-        echo "set title 'whole run' font ',10'"
+        col=2; color="#1f77b4"; sym="τ_θ"; name="pitch input τ_θ (eq. 49)"
+        [ $axis = phi ] && { col=3; color="#d62728"; sym="τ_φ"; name="roll input τ_φ (eq. 57)"; }
+        echo "set ylabel '$sym (rad/s²)'"
+        echo "set title '$name, whole run' font ',10'"
         echo "set xrange [$T0:$T1]"
-        echo "plot 'leader.dat' using 1:$col with lines lw 1.3 lc rgb '$color' title '$name'$BOUND_KEY"
-        echo "set title 'first $(awk -v a="$T0" -v b="$ZEND" 'BEGIN { printf "%g", b - a }') s' font ',10'"
+        echo "plot 'leader.dat' using 1:$col with lines lw 1.3 lc rgb '$color' title '$sym'$BOUND_PLOT"
+        echo "set title '$name, first $(awk -v a="$T0" -v b="$ZEND" 'BEGIN { printf "%g", b - a }') s' font ',10'"
         echo "set xrange [$T0:$ZEND]"
-        echo "plot 'leader.dat' using 1:$col with lines lw 1.5 lc rgb '$color' title '$name'$BOUND_KEY"
+        echo "plot 'leader.dat' using 1:$col with lines lw 1.5 lc rgb '$color' title '$sym'$BOUND_PLOT"
       done
       echo "unset multiplot"
     } > "$TMP/leader_controls.gp"
