@@ -25,6 +25,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "dds/fault_injection.hpp"
+#include "dds/safe_type.hpp"
 
 namespace swarm::dds {
 
@@ -67,13 +68,15 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  // Registers the type on first use. PubSubType is a fastddsgen *PubSubType.
+  // Registers the type on first use. PubSubType is a fastddsgen *PubSubType;
+  // it is registered wrapped in SafePubSubType (dds/safe_type.hpp) so that a
+  // malformed sample from a peer is refused instead of terminating the process.
   template <typename PubSubType>
   fdds::Topic* topic(const std::string& name) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    fdds::TypeSupport type(new PubSubType());
+    fdds::TypeSupport type(new SafePubSubType<PubSubType>());
     if (type.register_type(participant_) != ReturnOk()) throw DdsError("cannot register type " + type.get_type_name());
     return create_topic_locked(name, type.get_type_name());
   }

@@ -21,7 +21,9 @@ usage: deploy/plot_run.sh RUN_DIR [options]
   --size WxH        image size in pixels (default 900x650)
   --zoom S          length of the zoomed first window of leader_controls.png, s (default 5)
   --terminal T      pngcairo or png (default: pngcairo when gnuplot has it, else png)
-  --max-points N    at most N points per vehicle path (default 5000; the last point is kept)
+  --max-points N    at most N points per vehicle path and per time series (default 5000)
+  --title TEXT      name shown in the figure titles (default: the scenario name from summary.json)
+  --prefix P        prepend P to the file names (e.g. delta_ gives delta_trajectories.png)
   -h, --help        this text
 
 Writes trajectories.png, pair_errors.png, leader_controls.png and summary_metrics.png.
@@ -32,13 +34,15 @@ TXT
 die() { echo "plot_run: $*" >&2; exit 2; }
 warn() { echo "plot_run: warning: $*" >&2; }
 
-RUN_DIR=""; OUT=""; SIZE="900x650"; ZOOM=5; TERM_CHOICE=""; MAX_POINTS=5000
+RUN_DIR=""; OUT=""; SIZE="900x650"; ZOOM=5; TERM_CHOICE=""; TITLE=""; PREFIX=""; MAX_POINTS=5000
 while [ $# -gt 0 ]; do
   case "$1" in
     -h|--help) usage; exit 0;;
     --out) [ $# -ge 2 ] || die "--out needs a directory"; OUT="$2"; shift 2;;
     --size) [ $# -ge 2 ] || die "--size needs WxH"; SIZE="$2"; shift 2;;
     --zoom) [ $# -ge 2 ] || die "--zoom needs seconds"; ZOOM="$2"; shift 2;;
+    --title) [ $# -ge 2 ] || die "--title needs a text"; TITLE="$2"; shift 2;;
+    --prefix) [ $# -ge 2 ] || die "--prefix needs a text"; PREFIX="$2"; shift 2;;
     --terminal) [ $# -ge 2 ] || die "--terminal needs pngcairo or png"; TERM_CHOICE="$2"; shift 2;;
     --max-points) [ $# -ge 2 ] || die "--max-points needs a number"; MAX_POINTS="$2"; shift 2;;
     -*) die "unknown option '$1' (see --help)";;
@@ -49,6 +53,7 @@ done
 [[ "$SIZE" =~ ^([1-9][0-9]{2,4})x([1-9][0-9]{2,4})$ ]] || die "--size must be WxH in pixels, e.g. 900x650 (got '$SIZE')"
 WIDTH="${BASH_REMATCH[1]}"; HEIGHT="${BASH_REMATCH[2]}"
 [[ "$ZOOM" =~ ^[0-9]+([.][0-9]+)?$ ]] && [ "$ZOOM" != 0 ] || die "--zoom must be a positive number of seconds (got '$ZOOM')"
+[[ "$PREFIX" =~ ^[A-Za-z0-9._-]*$ ]] || die "--prefix may only contain letters, digits, '.', '_' and '-'"
 [[ "$MAX_POINTS" =~ ^[1-9][0-9]*$ ]] && [ "$MAX_POINTS" -ge 2 ] || die "--max-points must be a whole number >= 2"
 
 [ -e "$RUN_DIR" ] || die "run directory '$RUN_DIR' does not exist"
@@ -93,7 +98,7 @@ if [ -f "$RUN_DIR/summary.json" ]; then
   SCENARIO_NAME="$(sed -n 's/^ *"scenario": *"\([^"]*\)".*/\1/p' "$RUN_DIR/summary.json" | head -1)"
   SETTLED_AT="$(sed -n 's/^ *"settled_at_s": *\([-0-9.eE+]*\).*/\1/p' "$RUN_DIR/summary.json" | head -1)"
 fi
-LABEL="${SCENARIO_NAME:-$RUN_NAME}"
+LABEL="${TITLE:-${SCENARIO_NAME:-$RUN_NAME}}"
 # gnuplot's enhanced text treats _ ^ @ & { } as markup: escape them in free text.
 gp_text() { printf '%s' "$1" | sed -e 's/[_^@&{}]/\\&/g' -e "s/'/''/g"; }
 LABEL_GP="$(gp_text "$LABEL")"
@@ -125,48 +130,58 @@ run_gnuplot() {  # name
     return 1
   fi
   [ -s "$TMP/$name.png" ] || { echo "plot_run: gnuplot wrote no $name.png" >&2; sed 's/^/  /' "$TMP/$name.gplog" >&2; return 1; }
-  mv -f "$TMP/$name.png" "$OUT/$name.png" || { echo "plot_run: cannot write $OUT/$name.png" >&2; return 1; }
-  PRODUCED+=("$OUT/$name.png")
+  mv -f "$TMP/$name.png" "$OUT/$PREFIX$name.png" || { echo "plot_run: cannot write $OUT/$PREFIX$name.png" >&2; return 1; }
+  PRODUCED+=("$OUT/$PREFIX$name.png")
 }
 FAILED=0
 
 # --- mission: leader, goals, obstacles --------------------------------------
-# goals.dat: revision x y (goal rows with a goal); goal_final.dat: the last one if it is set.
+# goals.dat: revision x y of every goal row with a goal; goal_final.dat: x y of the last goal row
+# if it sets a goal; goals_prev.dat: the goals before it (all of them if the goal was cleared).
 # obst_final.dat / obst_prev.dat: x y radius of the last obstacle set / of earlier sets.
 awk -F, -v dir="$TMP" '
   NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
-            if (!("item" in c) || !("revision" in c)) { print "mission.csv has no item/revision columns" > "/dev/stderr"; bad = 1; exit 3 }
+            if (!("item" in c) || !("revision" in c)) { print "plot_run: mission.csv has no item/revision columns" > "/dev/stderr"; bad = 1; exit 3 }
             next }
   NF == 0 { next }
   $c["item"] == "goal" { last_goal = ($c["goal_x"] != "") ? $c["goal_x"] " " $c["goal_y"] : ""
-                         if (last_goal != "") print $c["revision"], last_goal > (dir "/goals.dat") }
+                         if (last_goal != "") { ng++; g[ng] = $c["revision"] " " last_goal } }
   $c["item"] == "obstacle" { r = $c["revision"] + 0; n++; rev[n] = r; o[n] = $c["obstacle_x"] " " $c["obstacle_y"] " " $c["obstacle_radius"]
                              if (r > maxrev) maxrev = r }
   $c["item"] == "obstacles" { r = $c["revision"] + 0; if (r > maxrev) maxrev = r }
   $c["item"] == "formation" { if (leader == "") leader = $c["leader"]
-                              if ($c["leader"] != leader && change == "") change = $1 }
+                              if ($c["leader"] != leader && change == "") change = $1
+                              if ($c["leader"] != cur_leader) { nl++; lid[nl] = $c["leader"]; lt[nl] = $1; cur_leader = $c["leader"] } }
   END { if (bad) exit 3
         printf "" > (dir "/obst_final.dat"); printf "" > (dir "/obst_prev.dat")
         for (i = 1; i <= n; i++) print o[i] > (dir "/" (rev[i] == maxrev ? "obst_final.dat" : "obst_prev.dat"))
+        printf "" > (dir "/goals.dat"); printf "" > (dir "/goals_prev.dat")
+        for (i = 1; i <= ng; i++) {
+          print g[i] > (dir "/goals.dat")
+          if (i < ng || last_goal == "") print g[i] > (dir "/goals_prev.dat")
+        }
         if (last_goal != "") print last_goal > (dir "/goal_final.dat")
-        print leader > (dir "/leader"); print change > (dir "/leader_change") }
-' "$RUN_DIR/mission.csv" || die "cannot read $RUN_DIR/mission.csv"
+        print leader > (dir "/leader"); print change > (dir "/leader_change")
+        printf "" > (dir "/leaders")
+        for (i = 1; i <= nl; i++) print lid[i], lt[i], (i < nl ? lt[i + 1] : "") > (dir "/leaders") }
+' "$RUN_DIR/mission.csv" || die "cannot use $RUN_DIR/mission.csv"
 LEADER="$(cat "$TMP/leader")"
 [ -z "$(cat "$TMP/leader_change")" ] || warn "the leader changes at t = $(cat "$TMP/leader_change") s; leader_controls.png shows the first leader, vehicle $LEADER"
 
 # --- (a) trajectories --------------------------------------------------------
 # traj.dat: one block per vehicle (sorted by id), "x y" rows, blocks split by two blank lines.
 # ends.dat: order id x0 y0 xf yf.
-STATE_ROWS=$(data_rows "$RUN_DIR/states.csv")
-if [ "$STATE_ROWS" -eq 0 ]; then
-  warn "states.csv has no rows: skipping trajectories.png"
-else
+plot_trajectories() {
+  if [ "$(data_rows "$RUN_DIR/states.csv")" -eq 0 ]; then
+    warn "states.csv has no rows: skipping trajectories.png"; return
+  fi
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
-                     if (!("t" in c) || !("id" in c) || !("x" in c) || !("y" in c)) { print "states.csv lacks t/id/x/y columns" > "/dev/stderr"; exit 3 }
+                     if (!("t" in c) || !("id" in c) || !("x" in c) || !("y" in c)) { print "plot_run: states.csv lacks t/id/x/y columns" > "/dev/stderr"; exit 3 }
                      next }
            NF > 1 && $c["x"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ && $c["y"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ {
              print $c["id"], $c["t"], $c["x"], $c["y"] }' "$RUN_DIR/states.csv" \
-    | sort -s -k1,1n -k2,2g > "$TMP/states_sorted" || die "cannot read $RUN_DIR/states.csv"
+    | sort -s -k1,1n -k2,2g > "$TMP/states_sorted" || die "cannot use $RUN_DIR/states.csv"
+  [ -s "$TMP/states_sorted" ] || { warn "states.csv has no numeric x/y rows: skipping trajectories.png"; return; }
   awk -v maxp="$MAX_POINTS" -v traj="$TMP/traj.dat" -v ends="$TMP/ends.dat" -v range="$TMP/traj_range" '
     function finish() {
       if (kept != last) print last > traj
@@ -189,11 +204,9 @@ else
     }
     END { if (started) finish(); print xmin, xmax, ymin, ymax > range }
   ' "$TMP/states_sorted" "$TMP/states_sorted"
-  NV=$(wc -l < "$TMP/ends.dat")
 
   # Plot range: paths, goals and obstacle discs, padded; equal scale via "size ratio -1".
   read -r XMIN XMAX YMIN YMAX < "$TMP/traj_range"
-  touch "$TMP/goals.dat"
   read -r XMIN XMAX YMIN YMAX < <(awk -v a="$XMIN" -v b="$XMAX" -v c="$YMIN" -v d="$YMAX" '
     FILENAME ~ /goals.dat$/ { x = $2; y = $3; if (x < a) a = x; if (x > b) b = x; if (y < c) c = y; if (y > d) d = y; next }
     { r = $3; if ($1 - r < a) a = $1 - r; if ($1 + r > b) b = $1 + r; if ($2 - r < c) c = $2 - r; if ($2 + r > d) d = $2 + r }
@@ -201,7 +214,20 @@ else
           printf "%.6g %.6g %.6g %.6g\n", a - p, b + p, c - p, d + p }
   ' "$TMP/goals.dat" "$TMP/obst_final.dat" "$TMP/obst_prev.dat")
 
-  # Final formation: dashed lines between the final positions of the errors.csv pairs (small swarms only).
+  # collisions.dat: x y of each collision event's vehicle at the event time (events.csv is optional).
+  : > "$TMP/collisions.dat"
+  if [ -f "$RUN_DIR/events.csv" ] && [ "$(data_rows "$RUN_DIR/events.csv")" -gt 0 ]; then
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+             ("kind" in c) && $c["kind"] ~ /^collision/ && n < 500 { n++; print $c["vehicle"], $c["t"] }' "$RUN_DIR/events.csv" > "$TMP/events"
+    awk 'FILENAME ~ /events$/ { n++; et[n] = $2; best[n] = -1; of[$1] = of[$1] " " n; next }
+         ($1 in of) { m = split(of[$1], list, " ")
+           for (k = 1; k <= m; k++) { i = list[k]; d = $2 - et[i]; if (d < 0) d = -d
+             if (best[i] < 0 || d < best[i]) { best[i] = d; bx[i] = $3; by[i] = $4 } } }
+         END { for (i = 1; i <= n; i++) if (best[i] >= 0) print bx[i], by[i] }' "$TMP/events" "$TMP/states_sorted" > "$TMP/collisions.dat"
+  fi
+  NCOLL=$(wc -l < "$TMP/collisions.dat")
+
+  # Final formation: dotted lines between the final positions of the errors.csv pairs (small swarms only).
   head -1 "$RUN_DIR/errors.csv" | tr ',' '\n' | awk -F_ '/^e_[0-9]+_[0-9]+$/ { print $2, $3 }' > "$TMP/pairs"
   : > "$TMP/edges.dat"
   if [ "$(wc -l < "$TMP/pairs")" -le 15 ]; then
@@ -221,10 +247,10 @@ else
     echo "set key outside right top samplen 2 spacing 1.1 font ',9'"
     if [ "$TRANSPARENT" -eq 1 ]; then
       echo "set style fill transparent solid 0.30 border"
-      PREV_FILL="fs transparent solid 0.12 border lc rgb '#aaaaaa'"
+      PREV_FILL="fc rgb '#b0b0b0' fs transparent solid 0.15 border lc rgb '#909090'"
     else
       echo "set style fill solid 0.5 border"
-      PREV_FILL="fs empty border lc rgb '#bbbbbb'"
+      PREV_FILL="fs empty border lc rgb '#b0b0b0'"
     fi
     # Drawing order = layering (obstacles under paths, final markers on top); the key
     # lists the vehicles first, then the markers, then the obstacles.
@@ -232,15 +258,19 @@ else
     [ -s "$TMP/obst_prev.dat" ] && printf "'obst_prev.dat' using 1:2:3 with circles %s dt 2 notitle, \\\\\n  " "$PREV_FILL"
     [ -s "$TMP/obst_final.dat" ] && printf "'obst_final.dat' using 1:2:3 with circles lc rgb '#606060' notitle, \\\\\n  "
     [ -s "$TMP/edges.dat" ] && printf "'edges.dat' using 1:2 with lines lc rgb '#888888' dt 3 lw 1 notitle, \\\\\n  "
-    awk -v leader="$LEADER" -v nc="$NCOLORS" '{
-      t = "vehicle " $2 ($2 == leader ? " (leader)" : "")
+    awk -v nc="$NCOLORS" '
+      FILENAME ~ /leaders$/ { n++; s = (n == 1 && $3 == "") ? "leader" : ($3 == "" ? "leader from " $2 " s" : "leader " $2 "-" $3 " s")
+                  note[$1] = (note[$1] == "" ? s : note[$1] ", " s); next }
+      {
+      t = "vehicle " $2 (($2 in note) ? " (" note[$2] ")" : "")
       dt = 1 + int($1 / nc)
-      printf "'"'"'traj.dat'"'"' index %d using 1:2 with lines lw 1.6 dt %d lc rgb C[%d] title '"'"'%s'"'"', \\\n  ", $1, dt, ($1 % nc) + 1, t }' "$TMP/ends.dat"
-    [ -s "$TMP/goals.dat" ] && [ "$(wc -l < "$TMP/goals.dat")" -gt 1 ] && echo "'goals.dat' using 2:3 with points pt 3 ps 2.2 lw 1.5 lc rgb '#c8a000' title 'goal (earlier)', \\"
+      printf "'"'"'traj.dat'"'"' index %d using 1:2 with lines lw 1.6 dt %d lc rgb C[%d] title '"'"'%s'"'"', \\\n  ", $1, dt, ($1 % nc) + 1, t }' "$TMP/leaders" "$TMP/ends.dat"
+    [ -s "$TMP/goals_prev.dat" ] && echo "'goals_prev.dat' using 2:3 with points pt 3 ps 2.2 lw 1.5 lc rgb '#c8a000' title 'goal (earlier)', \\"
     [ -s "$TMP/goal_final.dat" ] && echo "'goal_final.dat' using 1:2 with points pt 3 ps 3.4 lw 2.5 lc rgb 'black' title 'goal', \\"
     echo "'ends.dat' using 3:4:(C[int(\$1) % $NCOLORS + 1]) with points pt 2 ps 1.6 lw 2 lc rgb variable notitle, \\"
     echo "  'ends.dat' using 5:6:(C[int(\$1) % $NCOLORS + 1]) with points pt 7 ps 1.9 lc rgb variable notitle, \\"
     echo "  'ends.dat' using 5:6 with points pt 6 ps 1.9 lw 1 lc rgb 'black' notitle, \\"
+    [ "$NCOLL" -gt 0 ] && echo "  'collisions.dat' using 1:2 with points pt 6 ps 2.6 lw 2 lc rgb '#e00000' title 'collision event ($NCOLL)', \\"
     echo "  keyentry with points pt 2 ps 1.6 lw 2 lc rgb 'black' title 'start', \\"
     printf "  keyentry with points pt 7 ps 1.9 lc rgb 'black' title 'final position'"
     [ -s "$TMP/edges.dat" ] && printf ", \\\\\n  keyentry with lines lc rgb '#888888' dt 3 lw 1 title 'final formation'"
@@ -249,7 +279,8 @@ else
     echo
   } > "$TMP/trajectories.gp"
   run_gnuplot trajectories || FAILED=1
-fi
+}
+plot_trajectories
 
 # --- (b) pair errors ---------------------------------------------------------
 ERROR_ROWS=$(data_rows "$RUN_DIR/errors.csv")
@@ -259,9 +290,12 @@ else
   # "column i j" for every e_I_J column, in header order.
   head -1 "$RUN_DIR/errors.csv" | tr -d '\r' | tr ',' '\n' | awk -F_ '/^e_[0-9]+_[0-9]+$/ { print NR, $2, $3 }' > "$TMP/pair_cols"
   NPAIRS=$(wc -l < "$TMP/pair_cols")
+  EVERY=$(( (ERROR_ROWS + MAX_POINTS - 1) / MAX_POINTS )); [ "$EVERY" -ge 1 ] || EVERY=1
   TCOL=$(head -1 "$RUN_DIR/errors.csv" | tr -d '\r' | tr ',' '\n' | awk '$0 == "t" { print NR; exit }')
   [ -n "$TCOL" ] || die "errors.csv has no t column"
   ln -s "$(cd "$RUN_DIR" && pwd)/errors.csv" "$TMP/errors.csv"
+  # Time range of the data (explicit, so the axis starts and ends at the first and last sample).
+  read -r ET0 ET1 < <(awk -F, -v c="$TCOL" 'NR > 1 && $c != "" { if (!n++) a = $c; b = $c } END { if (b == a) b = a + 1; print a, b }' "$RUN_DIR/errors.csv")
   if [ "$NPAIRS" -eq 0 ]; then
     warn "errors.csv has no e_I_J columns: skipping pair_errors.png"
   else
@@ -274,18 +308,18 @@ else
       echo "set xlabel 't (s)'; set ylabel 'L̃_{ij} (m)'"
       echo "set grid lc rgb '#dddddd'"
       echo "set key outside right top font ',9'"
-      echo "set xrange [*:*] noextend"
+      echo "set xrange [$ET0:$ET1]"
       if [ -n "$SETTLED_AT" ] && [ "$SETTLED_AT" != "null" ]; then
         echo "set arrow from $SETTLED_AT, graph 0 to $SETTLED_AT, graph 1 nohead lc rgb '#999999' dt 4"
         echo "set label 'settled at $SETTLED_AT s' at $SETTLED_AT, graph 0.97 left offset 0.5,0 font ',9' tc rgb '#666666'"
       fi
       printf "plot "
       if [ "$NPAIRS" -le 12 ]; then
-        awk -v t="$TCOL" -v nc="$NCOLORS" '{ k = NR - 1
-          printf "'"'"'errors.csv'"'"' using %d:%d with lines lw 1.5 dt %d lc rgb C[%d] title '"'"'L̃_{%s,%s}'"'"', \\\n  ", t, $1, 1 + int(k / nc), (k % nc) + 1, $2, $3 }' "$TMP/pair_cols"
+        awk -v t="$TCOL" -v nc="$NCOLORS" -v ev="$EVERY" '{ k = NR - 1
+          printf "'"'"'errors.csv'"'"' using %d:%d every %d with lines lw 1.5 dt %d lc rgb C[%d] title '"'"'L̃_{%s,%s}'"'"', \\\n  ", t, $1, ev, 1 + int(k / nc), (k % nc) + 1, $2, $3 }' "$TMP/pair_cols"
       else
-        awk -v t="$TCOL" -v nc="$NCOLORS" '{ k = NR - 1
-          printf "'"'"'errors.csv'"'"' using %d:%d with lines lw 0.8 lc rgb C[%d] notitle, \\\n  ", t, $1, (k % nc) + 1 }' "$TMP/pair_cols"
+        awk -v t="$TCOL" -v nc="$NCOLORS" -v ev="$EVERY" '{ k = NR - 1
+          printf "'"'"'errors.csv'"'"' using %d:%d every %d with lines lw 0.8 lc rgb C[%d] notitle, \\\n  ", t, $1, ev, (k % nc) + 1 }' "$TMP/pair_cols"
         echo "keyentry with lines lw 0.8 lc rgb C[1] title '$NPAIRS pairs (one line each)', \\"
         printf "  "
       fi
@@ -310,16 +344,16 @@ else
       echo "set logscale y; set format y '10^{%T}'"
       echo "set grid lc rgb '#dddddd'; set grid mytics"
       echo "set key outside right top font ',9'"
-      echo "set xrange [*:*] noextend"
+      echo "set xrange [$ET0:$ET1]"
       echo "pos(v) = (v > 0 ? v : NaN)"
       if [ -n "$SETTLED_AT" ] && [ "$SETTLED_AT" != "null" ]; then
         echo "set arrow from $SETTLED_AT, graph 0 to $SETTLED_AT, graph 1 nohead lc rgb '#999999' dt 4"
         echo "set label 'settled at $SETTLED_AT s' at $SETTLED_AT, graph 0.97 left offset 0.5,0 font ',9' tc rgb '#666666'"
       fi
       printf "plot "
-      [ "$MAXC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) with lines lw 1.6 lc rgb '#d62728' title 'max pair error |L̃|', \\\\\n  " "$TCOL" "$MAXC"
-      [ "$RMSC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) with lines lw 1.2 lc rgb '#ff9896' title 'rms pair error', \\\\\n  " "$TCOL" "$RMSC"
-      [ "$GOALC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) with lines lw 1.6 lc rgb '#1f77b4' title 'goal error (leader)', \\\\\n  " "$TCOL" "$GOALC"
+      [ "$MAXC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every $EVERY with lines lw 1.6 lc rgb '#d62728' title 'max pair error |L̃|', \\\\\n  " "$TCOL" "$MAXC"
+      [ "$RMSC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every $EVERY with lines lw 1.2 lc rgb '#ff9896' title 'rms pair error', \\\\\n  " "$TCOL" "$RMSC"
+      [ "$GOALC" -gt 0 ] && printf "'errors.csv' using %d:(pos(\$%d)) every $EVERY with lines lw 1.6 lc rgb '#1f77b4' title 'goal error (leader)', \\\\\n  " "$TCOL" "$GOALC"
       echo "0.1 with lines lc rgb '#555555' dt 2 title '0.1 m', 0.05 with lines lc rgb '#555555' dt 3 title '0.05 m'"
     } > "$TMP/summary_metrics.gp"
     run_gnuplot summary_metrics || FAILED=1
@@ -333,14 +367,15 @@ elif [ -z "$LEADER" ]; then
   warn "mission.csv has no formation row with a leader: skipping leader_controls.png"
 else
   awk -F, -v id="$LEADER" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
-                                     if (!("tau_theta" in c) || !("tau_phi" in c) || !("id" in c) || !("t" in c)) { print "status.csv lacks t/id/tau_theta/tau_phi columns" > "/dev/stderr"; exit 3 }
+                                     if (!("tau_theta" in c) || !("tau_phi" in c) || !("id" in c) || !("t" in c)) { print "plot_run: status.csv lacks t/id/tau_theta/tau_phi columns" > "/dev/stderr"; exit 3 }
                                      next }
                            $c["id"] == id { print $c["t"], $c["tau_theta"], $c["tau_phi"] }' "$RUN_DIR/status.csv" \
-    | sort -s -k1,1g > "$TMP/leader.dat" || die "cannot read $RUN_DIR/status.csv"
+    | sort -s -k1,1g > "$TMP/leader.dat" || die "cannot use $RUN_DIR/status.csv"
   if [ ! -s "$TMP/leader.dat" ]; then
     warn "status.csv has no rows for the leader, vehicle $LEADER: skipping leader_controls.png"
   else
-    read -r T0 T1 < <(awk 'NR == 1 { a = $1 } { b = $1 } END { print a, b }' "$TMP/leader.dat")
+    read -r T0 T1 LROWS < <(awk 'NR == 1 { a = $1 } { b = $1 } END { print a, b, NR }' "$TMP/leader.dat")
+    LEVERY=$(( (LROWS + MAX_POINTS - 1) / MAX_POINTS )); [ "$LEVERY" -ge 1 ] || LEVERY=1
     ZEND=$(awk -v a="$T0" -v z="$ZOOM" -v b="$T1" 'BEGIN { e = a + z; if (e > b) e = b; if (e <= a) e = a + 1; print e }')
     {
       echo "$TERMINAL"
@@ -362,7 +397,7 @@ else
         echo "set ylabel '$sym (rad/s²)'"
         echo "set title '$name, whole run' font ',10'"
         echo "set xrange [$T0:$T1]"
-        echo "plot 'leader.dat' using 1:$col with lines lw 1.3 lc rgb '$color' title '$sym'$BOUND_PLOT"
+        echo "plot 'leader.dat' using 1:$col every $LEVERY with lines lw 1.3 lc rgb '$color' title '$sym'$BOUND_PLOT"
         echo "set title '$name, first $(awk -v a="$T0" -v b="$ZEND" 'BEGIN { printf "%g", b - a }') s' font ',10'"
         echo "set xrange [$T0:$ZEND]"
         echo "plot 'leader.dat' using 1:$col with lines lw 1.5 lc rgb '$color' title '$sym'$BOUND_PLOT"

@@ -101,7 +101,6 @@ int main(int argc, char** argv) {
   CLI::App app{"ground_station: records a flying swarm (states, agent status, formation errors, events) into a run "
                "directory and changes its mission at runtime (goal, obstacles, formation, leader)."};
   app.require_subcommand(1);
-  app.fallthrough();  // --domain etc. may also follow the subcommand
   swarm::dds::CommonFlags common;
   swarm::dds::add_common_flags(app, common);
   double wait_s = 5.0;
@@ -134,6 +133,8 @@ int main(int argc, char** argv) {
   auto* formation = add_injection("formation", "formation --shape line|delta|grid|ring|wedge|hexagon [--spacing S]; or --distances '[[..],..]'");
   auto* leader = add_injection("leader", "change the leader: leader --id N");
   auto* console = app.add_subcommand("console", "interactive console with the same commands (help for each)");
+  rec->fallthrough();  // --domain etc. may also follow the subcommand (the injection
+  console->fallthrough();  // commands take them out of their words themselves)
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
