@@ -321,7 +321,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     const YAML::Node vs = root["vehicles"];
     if (!vs) fail("vehicles", "is required: a list of {id, position: [x, y, z]}");
     if (!vs.IsSequence() || vs.size() == 0) fail("vehicles", "expected a non-empty list");
-    if (vs.size() > 512) fail("vehicles", "at most 512 vehicles (the SwarmState bound in idl/swarm.idl)");
+    if (vs.size() > 256) fail("vehicles", "at most 256 vehicles (the SwarmState bound in idl/swarm.idl)");
     std::set<VehicleId> seen;
     for (std::size_t i = 0; i < vs.size(); ++i) {
       const std::string p = "vehicles[" + std::to_string(i) + "]";

@@ -92,6 +92,14 @@ void detect_collisions(WorldState& w, const WorldConfig& c, std::vector<WorldEve
     }
   }
   for (const SimVehicle& v : w.vehicles) {
+    const auto& p = v.state.position;
+    const auto& l = c.limits;
+    const double outside = std::max({l.x_min - p.x(), p.x() - l.x_max, l.y_min - p.y(), p.y() - l.y_max, p.z() - l.z_max, 0.0});
+    if (outside > 0.0) {
+      if (w.out_of_bounds.insert(v.id).second) events.push_back({WorldEventKind::kOutOfBounds, w.time, v.id, 0, outside});
+    } else {
+      w.out_of_bounds.erase(v.id);
+    }
     for (const Obstacle& o : w.obstacles) {
       const double clearance = obstacle_clearance(v.state.position.head<2>(), o);
       const auto key = std::make_pair(v.id, static_cast<std::uint32_t>(o.id));
@@ -117,7 +125,11 @@ std::vector<WorldEvent> advance_tick(WorldState& w, const WorldConfig& c) {
   for (SimVehicle& v : w.vehicles) {
     const QuadInput input = effective_input(v, c);
     for (int s = 0; s < steps; ++s) {
+      const bool airborne = v.state.position.z() > 0.0;
+      const double descent = -v.state.velocity.z();
       v.state = rk4_step(v.state, input, c.vehicle, dt);
+      if (airborne && v.state.position.z() <= 0.0 && descent > 0.5)
+        events.push_back({WorldEventKind::kGroundImpact, w.time + (s + 1) * dt, v.id, 0, descent});
       if (dist.wind_acceleration.squaredNorm() > 0 || dist.gust_stddev > 0) {
         // Wind as an extra horizontal acceleration, applied after the step
         // (first-order splitting): a = wind + gust, gust Gauss-Markov.

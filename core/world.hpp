@@ -62,7 +62,14 @@ struct SimVehicle {
   Eigen::Vector2d gust = Eigen::Vector2d::Zero();
 };
 
-enum class WorldEventKind { kCollisionVehicles, kCollisionObstacle, kFailsafeEnter, kFailsafeExit };
+enum class WorldEventKind {
+  kCollisionVehicles,
+  kCollisionObstacle,
+  kFailsafeEnter,
+  kFailsafeExit,
+  kOutOfBounds,    // left the world limits; distance = how far outside, m
+  kGroundImpact,   // touched the ground descending faster than 0.5 m/s; distance = that speed
+};
 
 struct WorldEvent {
   WorldEventKind kind;
@@ -79,6 +86,7 @@ struct WorldState {
   std::vector<Obstacle> obstacles;
   std::set<std::pair<VehicleId, VehicleId>> vehicle_contacts;   // ongoing, to report entry once
   std::set<std::pair<VehicleId, std::uint32_t>> obstacle_contacts;
+  std::set<VehicleId> out_of_bounds;
   std::mt19937_64 rng{1};
 };
 

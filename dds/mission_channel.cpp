@@ -91,6 +91,10 @@ std::uint64_t MissionListener::rejected() const {
   return rejected_;
 }
 
+int MissionListener::writers_matched() const {
+  return std::min({formation_reader_->matched(), goal_reader_->matched(), obstacle_reader_->matched()});
+}
+
 bool MissionListener::wait_for(const MissionRevisions& wanted, double timeout_s) const {
   std::unique_lock<std::mutex> lock(mutex_);
   return cv_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return revisions_.covers(wanted); });

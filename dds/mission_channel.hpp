@@ -37,6 +37,7 @@ class MissionListener {
   Mission mission() const;            // current mission (revisions 0 where nothing yet)
   MissionRevisions revisions() const;
   std::uint64_t rejected() const;     // samples that failed validation
+  int writers_matched() const;        // mission writers discovered (someone holds a mission)
   // Waits (wall clock) until the mission holds at least `wanted`; false on timeout.
   bool wait_for(const MissionRevisions& wanted, double timeout_s) const;
 

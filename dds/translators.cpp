@@ -148,6 +148,8 @@ msg::WorldEvent to_msg(const WorldEvent& e) {
     case WorldEventKind::kCollisionObstacle: m.kind(msg::EVENT_COLLISION_OBSTACLE); break;
     case WorldEventKind::kFailsafeEnter: m.kind(msg::EVENT_FAILSAFE_ENTER); break;
     case WorldEventKind::kFailsafeExit: m.kind(msg::EVENT_FAILSAFE_EXIT); break;
+    case WorldEventKind::kOutOfBounds: m.kind(msg::EVENT_OUT_OF_BOUNDS); break;
+    case WorldEventKind::kGroundImpact: m.kind(msg::EVENT_GROUND_IMPACT); break;
   }
   m.sim_time(e.time);
   m.vehicle_id(e.vehicle);
@@ -165,6 +167,8 @@ std::string describe(const msg::WorldEvent& e) {
     case msg::EVENT_FAILSAFE_EXIT: s << "vehicle " << e.vehicle_id() << " left failsafe (commands returned)"; break;
     case msg::EVENT_AGENT_LOST: s << "agent " << e.vehicle_id() << " lost"; break;
     case msg::EVENT_AGENT_JOINED: s << "agent " << e.vehicle_id() << " joined"; break;
+    case msg::EVENT_OUT_OF_BOUNDS: s << "vehicle " << e.vehicle_id() << " left the world limits (" << e.distance() << " m outside)"; break;
+    case msg::EVENT_GROUND_IMPACT: s << "vehicle " << e.vehicle_id() << " hit the ground at " << e.distance() << " m/s"; break;
   }
   return s.str();
 }

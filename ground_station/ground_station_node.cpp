@@ -33,6 +33,8 @@ const char* event_kind(msg::WorldEventKind k) {
     case msg::EVENT_FAILSAFE_EXIT: return "failsafe_exit";
     case msg::EVENT_AGENT_LOST: return "agent_lost";
     case msg::EVENT_AGENT_JOINED: return "agent_joined";
+    case msg::EVENT_OUT_OF_BOUNDS: return "out_of_bounds";
+    case msg::EVENT_GROUND_IMPACT: return "ground_impact";
   }
   return "unknown";
 }
@@ -79,7 +81,15 @@ int GroundStationNode::record(const RecordOptions& opt, const std::atomic<bool>&
 
   // The mission: adopt the running one, or publish the scenario's.
   if (opt.publish_mission != "never") {
-    const bool seen = mission_listener_->wait_for({1, 1, 1}, opt.publish_mission == "always" ? 0.0 : 1.0);
+    bool seen = false;
+    if (opt.publish_mission == "auto") {
+      // A running swarm shows up as matched mission writers (the simulator
+      // keeps the mission); then its transient-local samples follow.
+      const auto until = Clock::now() + std::chrono::seconds(2);
+      while (Clock::now() < until && mission_listener_->writers_matched() == 0 && !stop.load())
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      seen = mission_listener_->wait_for({1, 1, 1}, mission_listener_->writers_matched() > 0 ? 5.0 : 0.0);
+    }
     if (!seen || opt.publish_mission == "always") {
       Mission m = mission_from_scenario(scenario_);
       const auto r = mission_listener_->revisions();
@@ -128,6 +138,7 @@ int GroundStationNode::record(const RecordOptions& opt, const std::atomic<bool>&
       statuses.swap(statuses_);
       events.swap(events_);
     }
+    const bool idle = states.empty() && statuses.empty() && events.empty();
     // Mission changes, logged with the time of the latest state.
     const dds::MissionRevisions r = mission_listener_->revisions();
     if (r.formation != seen_revisions.formation || r.goal != seen_revisions.goal || r.obstacles != seen_revisions.obstacles) {
@@ -144,7 +155,8 @@ int GroundStationNode::record(const RecordOptions& opt, const std::atomic<bool>&
     }
     for (const auto& e : events) {
       recorder.record_event(e.sim_time(), event_kind(e.kind()), e.vehicle_id(), e.other_id(), e.distance(), dds::describe(e));
-      if (e.kind() == msg::EVENT_COLLISION_VEHICLES || e.kind() == msg::EVENT_COLLISION_OBSTACLE) {
+      if (e.kind() == msg::EVENT_COLLISION_VEHICLES || e.kind() == msg::EVENT_COLLISION_OBSTACLE ||
+          e.kind() == msg::EVENT_GROUND_IMPACT) {
         ++summary.collisions;
         spdlog::error("t={:.2f} {}", e.sim_time(), dds::describe(e));
       } else if (e.kind() == msg::EVENT_FAILSAFE_ENTER) {
@@ -170,6 +182,8 @@ int GroundStationNode::record(const RecordOptions& opt, const std::atomic<bool>&
       }
       if (last_tick && s.tick() <= *last_tick) continue;  // retransmission or reordering
       if (last_tick && s.tick() > *last_tick + 1) summary.state_ticks_missed += s.tick() - *last_tick - 1;
+      // A lockstep run starts at tick 0 for us (the simulator waits for its readers).
+      if (!last_tick && s.lockstep() && s.tick() > 0 && summary.state_samples == 0) summary.state_ticks_missed += s.tick();
       last_tick = s.tick();
       got_state = true;
       last_state_wall = Clock::now();
@@ -224,7 +238,7 @@ int GroundStationNode::record(const RecordOptions& opt, const std::atomic<bool>&
       exit_code = opt.until_settled ? 3 : 0;
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   if (summary.start_time < 0) summary.start_time = 0;
   recorder.flush(summary);

@@ -19,8 +19,11 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <data_writer profile_name="swarm_stream_writer">
+      <!-- Depth 64: with data sharing the writer's history is the shared pool
+           readers take from, so a recorder descheduled for a moment (lockstep
+           runs thousands of ticks per second) still gets every sample. -->
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -50,7 +53,7 @@
 
     <data_reader profile_name="swarm_record_reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

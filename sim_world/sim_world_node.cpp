@@ -110,6 +110,9 @@ bool SimWorldNode::wait_for_start(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     if (ready()) {
       spdlog::info("all {} agents matched, {} state readers: starting", command_readers_.size(), state_writer_->matched());
+      // Matching is discovered by each side on its own: give the readers a
+      // moment to match us back, or they drop the first samples.
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
       return true;
     }
     const double waited = seconds_since(start);
@@ -188,7 +191,8 @@ void SimWorldNode::publish_events(const std::vector<WorldEvent>& events) {
     msg::WorldEvent m = dds::to_msg(e);
     event_writer_->write(m);
     const std::string text = dds::describe(m);
-    if (e.kind == WorldEventKind::kCollisionVehicles || e.kind == WorldEventKind::kCollisionObstacle) {
+    if (e.kind == WorldEventKind::kCollisionVehicles || e.kind == WorldEventKind::kCollisionObstacle ||
+        e.kind == WorldEventKind::kGroundImpact) {
       ++collisions_;
       spdlog::error("t={:.2f} {}", e.time, text);
     } else {

@@ -1,0 +1,550 @@
+#!/usr/bin/env python3
+"""Turns the raw runs of bench/run_all.sh into bench/results/latest.json (every
+figure + the machine) and bench/results/latest.md (tables). Standard library
+only. Medians of repeated runs; nothing is asserted."""
+import argparse
+import csv
+import datetime as dt
+import json
+import os
+import platform
+import re
+import statistics
+import subprocess
+from collections import defaultdict
+
+TARGETS = {
+    "lockstep_paper_delta_speed_factor_min": 100.0,
+    "realtime_100_late_cycles_pct_max": 1.0,
+    "latency_p99_ms_at_10_max": 1.0,
+}
+PEERS = [
+    {"framework": "Crazyswarm2 simulator", "vehicles": 1, "speed_factor": 0.70},
+    {"framework": "Crazyswarm2 simulator", "vehicles": 16, "speed_factor": 0.05},
+    {"framework": "PX4 SITL", "vehicles": 4, "speed_factor": 0.2},
+    {"framework": "gym-pybullet-drones", "vehicles": 1, "speed_factor": 16.0},
+    {"framework": "gym-pybullet-drones", "vehicles": 10, "speed_factor": 2.0},
+]
+LOG_TIME = re.compile(r"^\[(\d\d):(\d\d):(\d\d)\.(\d\d\d)\]")
+RATE_HZ = 100.0
+
+
+def median(values):
+    values = [v for v in values if v is not None]
+    return statistics.median(values) if values else None
+
+
+def pct(values, p):
+    """Nearest-rank percentile of a list (p in [0, 1]), as sim_world computes it."""
+    if not values:
+        return None
+    v = sorted(values)
+    return v[int(p * (len(v) - 1))]
+
+
+def rnd(x, digits=3):
+    return None if x is None else round(x, digits)
+
+
+def read_text(path):
+    try:
+        with open(path, errors="replace") as f:
+            return f.read()
+    except OSError:
+        return ""
+
+
+def run(cmd):
+    try:
+        return subprocess.run(cmd, shell=True, capture_output=True, text=True, timeout=10).stdout.strip()
+    except Exception:
+        return ""
+
+
+def log_time(line, launch_epoch):
+    """Epoch seconds of a spdlog line '[HH:MM:SS.mmm] ...' (local time, the launch's date)."""
+    m = LOG_TIME.match(line)
+    if not m:
+        return None
+    base = dt.datetime.fromtimestamp(launch_epoch)
+    t = base.replace(hour=int(m[1]), minute=int(m[2]), second=int(m[3]), microsecond=int(m[4]) * 1000)
+    epoch = t.timestamp()
+    if epoch < launch_epoch - 12 * 3600:  # crossed midnight
+        epoch += 86400
+    return epoch
+
+
+# --------------------------------------------------------------- one run ---
+
+def parse_sim_log(path, launch):
+    out = {"first_line": None, "matched": None, "end": None, "start_timeout": False, "lost_agents": 0,
+           "matched_readers": None}
+    for line in read_text(path).splitlines():
+        t = log_time(line, launch)
+        if t is None:
+            continue
+        if out["first_line"] is None:
+            out["first_line"] = t
+        if "agents matched" in line and "starting" in line:
+            out["matched"] = t
+            m = re.search(r"(\d+) state readers", line)
+            out["matched_readers"] = int(m[1]) if m else None
+        elif "start timeout" in line:
+            out["start_timeout"] = True
+            out["matched"] = t
+        elif "did not answer" in line:
+            out["lost_agents"] += 1
+        elif "end at t=" in line:
+            out["end"] = t
+    return out
+
+
+def parse_agent_logs(run_dir):
+    overruns, processes, stopped = 0, 0, 0
+    for name in os.listdir(run_dir):
+        if not (name.startswith("agent") and name.endswith(".log")):
+            continue
+        processes += 1
+        m = re.search(r"stopping at t=[0-9.]+ s; (\d+) overruns", read_text(os.path.join(run_dir, name)))
+        if m:
+            stopped += 1
+            overruns += int(m[1])
+    return {"agent_processes": processes, "agent_processes_reporting": stopped, "agent_overruns": overruns}
+
+
+def parse_status(run_dir, duration):
+    """status.csv: loop period error, late periods, state age (only cycles that commanded)."""
+    path = os.path.join(run_dir, "status.csv")
+    if not os.path.exists(path):
+        return None
+    period = 1.0 / RATE_HZ
+    errors, ages, last_overruns = [], [], {}
+    rows = late = 0
+    with open(path) as f:
+        for row in csv.DictReader(f):
+            rows += 1
+            try:
+                if row["failsafe_hold"] == "1":
+                    continue
+                p = float(row["loop_period"] or 0)
+                if row["state_age"]:
+                    ages.append(float(row["state_age"]))
+                last_overruns[row["id"]] = int(row["overruns"] or 0)
+            except (KeyError, ValueError):
+                continue
+            if p <= 0:
+                continue  # an agent's first cycle has no period
+            errors.append(abs(p - period))
+            if p > 1.5 * period:
+                late += 1
+    return {
+        "status_rows": rows,
+        "periods": len(errors),
+        "period_error_ms": {"p50": rnd(1e3 * (pct(errors, 0.5) or 0), 4) if errors else None,
+                            "p99": rnd(1e3 * pct(errors, 0.99), 4) if errors else None,
+                            "max": rnd(1e3 * max(errors), 4) if errors else None},
+        "late_periods": late,  # recorded periods longer than 1.5 x nominal
+        "state_age_ms": {"p50": rnd(1e3 * pct(ages, 0.5), 3) if ages else None,
+                         "p99": rnd(1e3 * pct(ages, 0.99), 3) if ages else None},
+        "overruns_recorded": sum(last_overruns.values()),
+    }
+
+
+def parse_samples(path, t_from, t_to):
+    """Per-process CPU % (of one core) over [t_from, t_to], max RSS (MB), max threads."""
+    series = defaultdict(list)
+    tick = os.sysconf("SC_CLK_TCK")
+    for line in read_text(path).splitlines():
+        f = line.split()
+        if len(f) != 7:
+            continue
+        try:
+            t, pid, comm = float(f[0]), int(f[1]), f[2]
+            series[(pid, comm)].append((t, (int(f[3]) + int(f[4])) / tick, int(f[5]) / 1024.0, int(f[6])))
+        except ValueError:
+            continue
+    procs = []
+    for (pid, comm), s in series.items():
+        if comm not in ("sim_world", "agent", "ground_station"):
+            continue
+        window = [x for x in s if t_from <= x[0] <= t_to] if t_from and t_to else s
+        if len(window) < 2:
+            window = s
+        cpu = None
+        if len(window) >= 2 and window[-1][0] > window[0][0]:
+            cpu = 100.0 * (window[-1][1] - window[0][1]) / (window[-1][0] - window[0][0])
+        procs.append({"pid": pid, "role": comm, "cpu_pct": rnd(cpu, 1), "rss_mb": rnd(max(x[2] for x in s), 1),
+                      "threads": max(x[3] for x in s)})
+    return procs
+
+
+def summarize_procs(procs):
+    out = {}
+    for role in ("sim_world", "agent", "ground_station"):
+        ps = [p for p in procs if p["role"] == role]
+        if not ps:
+            continue
+        cpus = [p["cpu_pct"] for p in ps if p["cpu_pct"] is not None]
+        out[role] = {
+            "processes": len(ps),
+            "cpu_pct_median": rnd(median(cpus), 1), "cpu_pct_max": rnd(max(cpus), 1) if cpus else None,
+            "cpu_pct_sum": rnd(sum(cpus), 1),
+            "rss_mb_median": rnd(median([p["rss_mb"] for p in ps]), 1), "rss_mb_max": rnd(max(p["rss_mb"] for p in ps), 1),
+            "threads_median": median([p["threads"] for p in ps]), "threads_max": max(p["threads"] for p in ps),
+        }
+    cpus = [p["cpu_pct"] for p in procs if p["cpu_pct"] is not None]
+    out["all_cpu_pct_sum"] = rnd(sum(cpus), 1) if cpus else None
+    return out
+
+
+def parse_run(entry):
+    d = entry["run_dir"]
+    r = dict(entry)
+    stats_path = os.path.join(d, "sim_stats.json")
+    try:
+        with open(stats_path) as f:
+            stats = json.load(f)
+    except (OSError, ValueError):
+        stats = None
+    r["stats"] = stats
+    log = parse_sim_log(os.path.join(d, "sim_world.log"), entry["t_launch"])
+    r["discovery_s"] = rnd(log["matched"] - entry["t_launch"], 3) if log["matched"] else None
+    r["discovery_after_sim_up_s"] = rnd(log["matched"] - log["first_line"], 3) if log["matched"] and log["first_line"] else None
+    r["start_timeout"] = log["start_timeout"]
+    r["lost_agents"] = log["lost_agents"]
+    r["recorder_crashed"] = "terminate called" in read_text(os.path.join(d, "ground_station.log"))
+    r.update(parse_agent_logs(d))
+    if stats:
+        r["vehicles"] = len(stats.get("commands_received", {}))
+        r["ticks"] = stats.get("states_published")
+        r["sim_time_s"] = stats.get("sim_time_s")
+        r["completed"] = abs(stats.get("sim_time_s", 0) - entry["duration_s"]) < 0.02
+    if entry.get("samples"):
+        t_from = (log["matched"] + 1.0) if log["matched"] else None
+        t_to = (log["end"] - 0.3) if log["end"] else None
+        if t_from and t_to and t_to - t_from < 1.0:
+            t_from = log["matched"]
+        r["processes"] = summarize_procs(parse_samples(entry["samples"], t_from, t_to))
+    if entry["clock"] == "realtime":
+        r["status"] = parse_status(d, entry["duration_s"])
+    return r
+
+
+# ------------------------------------------------------------- sections ---
+
+def micro_section(work):
+    path = os.path.join(work, "micro.json")
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, ValueError):
+        return None
+    benches = data.get("benchmarks", [])
+    has_aggregates = any(b.get("run_type") == "aggregate" for b in benches)
+    out = {}
+    for b in benches:
+        if has_aggregates and b.get("aggregate_name") != "median":
+            continue
+        name = b.get("run_name", b["name"])
+        item = {"real_time": rnd(b["real_time"], 4), "cpu_time": rnd(b["cpu_time"], 4), "time_unit": b.get("time_unit", "ns")}
+        for k, v in b.items():
+            if k in ("neighbours", "constrained", "agents", "vehicles", "bytes", "sim_s_per_wall_s", "seconds_per_agent"):
+                item[k] = v
+        out[name] = item
+    return {"context": {k: data.get("context", {}).get(k) for k in ("date", "num_cpus", "mhz_per_cpu", "library_build_type", "load_avg")},
+            "repetitions_median_of": data.get("context", {}).get("repetitions", None), "benchmarks": out}
+
+
+def inprocess_speed(micro, scenario):
+    if not micro:
+        return None
+    for name, b in micro["benchmarks"].items():
+        if name.startswith(f"BM_InProcessRun/{scenario}/"):
+            return b.get("sim_s_per_wall_s")
+    return None
+
+
+def group_by(runs, key):
+    groups = defaultdict(list)
+    for r in runs:
+        groups[key(r)].append(r)
+    return groups
+
+
+def lockstep_section(runs, micro):
+    rows = []
+    for (scenario, per), rs in sorted(group_by(runs, lambda r: (r["scenario"], r["agents_per_process"])).items(),
+                                       key=lambda kv: (kv[0][0] != "paper_delta", kv[0][0], kv[0][1])):
+        ok = [r for r in rs if r.get("stats")]
+        speeds = [r["stats"]["speed_factor"] for r in ok]
+        inproc = inprocess_speed(micro, scenario)
+        sf = median(speeds)
+        rows.append({
+            "scenario": scenario, "vehicles": ok[0]["vehicles"] if ok else None, "agents_per_process": per,
+            "runs": len(rs), "speed_factor_median": rnd(sf, 2), "speed_factor_runs": [rnd(s, 2) for s in speeds],
+            "in_process_speed_factor": rnd(inproc, 1),
+            "dds_slowdown_vs_in_process": rnd(inproc / sf, 1) if inproc and sf else None,
+            "wall_ms_per_tick_median": rnd(median([1e3 * r["stats"]["wall_time_s"] / max(1, r["stats"]["states_published"] - 1) for r in ok]), 3),
+            "latency_ms_p50_median": rnd(median([r["stats"]["latency_ms"]["p50"] for r in ok]), 3),
+            "latency_ms_p99_median": rnd(median([r["stats"]["latency_ms"]["p99"] for r in ok]), 3),
+            "retransmissions": [r["stats"]["retransmissions"] for r in ok],
+            "completed_runs": sum(1 for r in ok if r.get("completed")),
+            "recorder_crashes": sum(1 for r in rs if r.get("recorder_crashed")),
+            "sim_time_s": [r.get("sim_time_s") for r in ok],
+            "cpu_pct_sum_median": rnd(median([(r.get("processes") or {}).get("all_cpu_pct_sum") for r in ok]), 1),
+            "machine_busy_pct_median": rnd(median([r.get("machine_busy_pct") for r in rs]), 1),
+        })
+    return rows
+
+
+def realtime_section(runs):
+    rows = []
+    for r in sorted(runs, key=lambda r: (r.get("vehicles") or 0, r["agents_per_process"])):
+        s, st = r.get("stats") or {}, r.get("status") or {}
+        n = r.get("vehicles") or 0
+        ticks = max(1, (s.get("states_published") or 1) - 1)
+        sim_time = s.get("sim_time_s") or 0
+        # Agents keep cycling on the last state for input_timeout after the
+        # simulator stops, so more periods than N x T x rate may be recorded.
+        expected = max(n * sim_time * RATE_HZ, (st.get("periods") or 0))
+        overruns = r.get("agent_overruns", 0)
+        late_periods = st.get("late_periods", 0) or 0
+        periods = st.get("periods", 0) or 0
+        recorded_share = periods / expected if expected else None
+        # Late cycles: deadlines missed by more than a period (agents' overrun
+        # counters, every cycle) plus recorded periods > 1.5 x nominal scaled to
+        # every cycle when the recorder kept only part of them.
+        late_est = overruns + (late_periods / recorded_share if recorded_share else 0)
+        rows.append({
+            "label": r["label"], "vehicles": n, "agents_per_process": r["agents_per_process"],
+            "agent_processes": r.get("agent_processes"), "status_every": r.get("status_every"),
+            "completed": r.get("completed"), "sim_time_s": sim_time, "speed_factor": rnd(s.get("speed_factor"), 4),
+            "sim_late_ticks": s.get("late_ticks"), "sim_late_ticks_pct": rnd(100.0 * (s.get("late_ticks") or 0) / ticks, 3),
+            "agent_cycles_expected": int(expected), "agent_overruns": overruns,
+            "late_periods_recorded": late_periods, "periods_recorded": periods,
+            "late_cycles_pct": rnd(100.0 * late_est / expected, 3) if expected else None,
+            "period_error_ms": st.get("period_error_ms"), "state_age_ms": st.get("state_age_ms"),
+            "latency_ms": s.get("latency_ms"), "commands_received": sum((s.get("commands_received") or {}).values()),
+            "collisions": s.get("collisions"), "recorder_crashed": r.get("recorder_crashed"),
+            "discovery_s": r.get("discovery_s"), "processes": r.get("processes"),
+            "machine_busy_pct": r.get("machine_busy_pct"),
+            "other_work_cpu_pct": rnd(r["machine_busy_pct"] - (r.get("processes") or {}).get("all_cpu_pct_sum", 0), 1)
+            if r.get("machine_busy_pct") is not None and (r.get("processes") or {}).get("all_cpu_pct_sum") is not None else None,
+            "loadavg_end": r.get("loadavg_end"),
+        })
+    return rows
+
+
+def discovery_section(runs):
+    out = []
+    for (n, per), rs in sorted(group_by([r for r in runs if r.get("vehicles")],
+                                        lambda r: (r["vehicles"], r["agents_per_process"])).items()):
+        vals = [r["discovery_s"] for r in rs if r.get("discovery_s") is not None]
+        inner = [r["discovery_after_sim_up_s"] for r in rs if r.get("discovery_after_sim_up_s") is not None]
+        if not vals:
+            continue
+        out.append({"vehicles": n, "agents_per_process": per, "processes": rs[0].get("agent_processes", 0) + 2,
+                    "launches": len(vals), "median_s": rnd(median(vals), 3), "min_s": rnd(min(vals), 3),
+                    "max_s": rnd(max(vals), 3), "after_sim_participant_up_median_s": rnd(median(inner), 3),
+                    "start_timeouts": sum(1 for r in rs if r.get("start_timeout"))})
+    return out
+
+
+def ablation_section(runs):
+    rows = []
+    for label, rs in group_by(runs, lambda r: re.sub(r"_r\d+$", "", r["label"])).items():
+        ok = [r for r in rs if r.get("stats")]
+        rows.append({"variant": label, "recorder": rs[0].get("recorder"), "status_every": rs[0].get("status_every"),
+                     "transport": rs[0].get("transport"), "agents_per_process": rs[0].get("agents_per_process"),
+                     "runs": len(rs), "speed_factor_median": rnd(median([r["stats"]["speed_factor"] for r in ok]), 2),
+                     "speed_factor_runs": [rnd(r["stats"]["speed_factor"], 2) for r in ok],
+                     "latency_ms_p50_median": rnd(median([r["stats"]["latency_ms"]["p50"] for r in ok]), 3),
+                     "machine_busy_pct_median": rnd(median([r.get("machine_busy_pct") for r in rs]), 1)})
+    order = ["baseline", "no_recorder", "no_status", "no_recorder_no_status", "udp_only", "one_process_no_recorder_no_status"]
+    rows.sort(key=lambda r: order.index(r["variant"]) if r["variant"] in order else 99)
+    return rows
+
+
+def machine(args):
+    cpuinfo = read_text("/proc/cpuinfo")
+    model = re.search(r"model name\s*:\s*(.*)", cpuinfo)
+    mem = re.search(r"MemTotal:\s*(\d+)", read_text("/proc/meminfo"))
+    cache = read_text(os.path.join(args.build, "CMakeCache.txt"))
+    cxx = re.search(r"CMAKE_CXX_COMPILER:\w+=(.*)", cache)
+    build_type = re.search(r"CMAKE_BUILD_TYPE:\w+=(.*)", cache)
+    return {
+        "nproc": os.cpu_count(),
+        "cpu_model": model[1].strip() if model else None,
+        "cpu_mhz": (re.search(r"cpu MHz\s*:\s*(.*)", cpuinfo) or [None, None])[1],
+        "memory_gb": rnd(int(mem[1]) / 1024 / 1024, 1) if mem else None,
+        "kernel": platform.release(),
+        "os": (re.search(r'PRETTY_NAME="(.*)"', read_text("/etc/os-release")) or [None, None])[1],
+        "virtualization": run("systemd-detect-virt 2>/dev/null") or None,
+        "compiler": run(f"{cxx[1]} --version | head -1") if cxx else None,
+        "build_type": build_type[1] if build_type else None,
+        "fastdds": run("dpkg-query -W -f='${Version}' libfastrtps-dev 2>/dev/null") or None,
+        "fastcdr": run("dpkg-query -W -f='${Version}' libfastcdr-dev 2>/dev/null") or None,
+        "fastddsgen": run("dpkg-query -W -f='${Version}' fastddsgen 2>/dev/null") or None,
+        "google_benchmark": run("dpkg-query -W -f='${Version}' libbenchmark-dev 2>/dev/null") or None,
+        "load_average_start": args.load_start, "load_average_end": args.load_end,
+        "note": "2 cores shared with other work: figures are noisy; medians of repeated runs",
+    }
+
+
+def targets(lockstep, realtime, latency_rows):
+    out = []
+    pd = next((r for r in lockstep if r["scenario"] == "paper_delta" and r["agents_per_process"] == 1), None)
+    if pd and pd["speed_factor_median"]:
+        v = pd["speed_factor_median"]
+        out.append({"target": "lockstep paper_delta over DDS >= 100x real time", "value": v, "unit": "x",
+                    "met": v >= 100, "gap": None if v >= 100 else f"{100 / v:.1f}x too slow ({v:.1f}x vs 100x)"})
+    best100 = [r for r in realtime if r["vehicles"] == 100 and r.get("late_cycles_pct") is not None]
+    if best100:
+        r = min(best100, key=lambda r: r["late_cycles_pct"])
+        v = r["late_cycles_pct"]
+        held = r["completed"] and abs((r["speed_factor"] or 0) - 1.0) < 0.01
+        met = held and v < 1.0 and (r["sim_late_ticks_pct"] or 0) < 1.0
+        out.append({"target": "100 vehicles held in real time, < 1 % late cycles on 2 cores", "value": v, "unit": "%",
+                    "config": f"{r['agents_per_process']} agents per process", "met": met,
+                    "gap": None if met else f"late cycles {v:.2f} % (sim late ticks {r['sim_late_ticks_pct']} %), held in real time: {held}"})
+    r10 = next((r for r in latency_rows if r["vehicles"] == 10), None)
+    if r10 and r10.get("latency_ms"):
+        v = r10["latency_ms"]["p99"]
+        out.append({"target": "sense-to-actuate p99 < 1 ms at N = 10 (loopback, realtime)", "value": rnd(v, 3), "unit": "ms",
+                    "met": v < 1.0, "gap": None if v < 1.0 else f"{v / 1.0:.1f}x over ({v:.2f} ms vs 1 ms)"})
+    return out
+
+
+# -------------------------------------------------------------- markdown ---
+
+def fmt(v, digits=2):
+    if v is None:
+        return "–"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:.{digits}f}"
+    return str(v)
+
+
+def table(headers, rows):
+    lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
+    for row in rows:
+        lines.append("| " + " | ".join(fmt(c) if not isinstance(c, str) else c for c in row) + " |")
+    return "\n".join(lines)
+
+
+def markdown(doc):
+    m, out = doc["machine"], []
+    out.append(f"# Benchmark results ({doc['date']})\n")
+    out.append(f"Machine: {m['nproc']} x {m['cpu_model']} ({m['virtualization'] or 'bare metal?'}), "
+               f"{m['memory_gb']} GB, Linux {m['kernel']}, {m['compiler']}, {m['build_type']}, Fast DDS {m['fastdds']}. "
+               f"Load average at start {m['load_average_start']}, at end {m['load_average_end']} "
+               f"(shared machine: noisy). Run time {doc['run_time_s']} s. Medians of {doc['repeats']} runs where repeated.\n")
+    out.append("## Targets\n")
+    out.append(table(["target", "measured", "met", "gap"],
+                     [[t["target"], f"{fmt(t['value'])} {t['unit']}" + (f" ({t['config']})" if t.get("config") else ""),
+                       "**yes**" if t["met"] else "**no**", t["gap"] or ""] for t in doc["targets"]]))
+    out.append("\n## Lockstep speed (simulated s per wall s, real processes over DDS, deploy/run_swarm.sh)\n")
+    out.append(table(["scenario", "N", "agents/proc", "speed (median)", "runs", "in-process", "DDS slowdown",
+                      "wall ms/tick", "latency p50 ms", "latency p99 ms", "retransmits", "recorder crashes",
+                      "machine busy %"],
+                     [[r["scenario"], r["vehicles"], r["agents_per_process"], r["speed_factor_median"],
+                       " ".join(fmt(x) for x in r["speed_factor_runs"]), r["in_process_speed_factor"],
+                       r["dds_slowdown_vs_in_process"], r["wall_ms_per_tick_median"], r["latency_ms_p50_median"],
+                       r["latency_ms_p99_median"], " ".join(str(x) for x in r["retransmissions"]), r["recorder_crashes"],
+                       r["machine_busy_pct_median"]]
+                      for r in doc["lockstep"]]))
+    out.append("\nPeers (their published figures): " + "; ".join(
+        f"{p['framework']} {p['vehicles']} vehicle(s) {p['speed_factor']}x" for p in PEERS) + ".\n")
+    out.append("## Real-time scale (100 Hz agents, --clock realtime)\n")
+    rows = []
+    for r in doc["realtime"]:
+        p = r.get("processes") or {}
+        sim, ag, gs = p.get("sim_world", {}), p.get("agent", {}), p.get("ground_station", {})
+        rows.append([r["vehicles"], r["agents_per_process"], r["agent_processes"], r["speed_factor"], r["completed"],
+                     r["late_cycles_pct"], r["agent_overruns"], r["sim_late_ticks"],
+                     sim.get("cpu_pct_median"), f"{fmt(ag.get('cpu_pct_median'), 1)} / {fmt(ag.get('cpu_pct_max'), 1)}",
+                     gs.get("cpu_pct_median"), p.get("all_cpu_pct_sum"),
+                     f"{fmt(sim.get('rss_mb_max'), 0)} / {fmt(ag.get('rss_mb_median'), 0)} / {fmt(gs.get('rss_mb_max'), 0)}",
+                     f"{fmt(sim.get('threads_max'))} / {fmt(ag.get('threads_median'))} / {fmt(gs.get('threads_max'))}",
+                     r["machine_busy_pct"], r["other_work_cpu_pct"]])
+    out.append(table(["N", "agents/proc", "agent procs", "speed", "completed", "late cycles %", "overruns",
+                      "sim late ticks", "CPU % sim", "CPU % agent (median/max)", "CPU % recorder", "CPU % total",
+                      "RSS MB sim/agent/rec", "threads sim/agent/rec", "machine busy %", "other work CPU %"], rows))
+    out.append("\nCPU % is of one core (200 % = the whole machine). Late cycles % = (deadlines missed by more than a "
+               "period + recorded periods > 15 ms) / expected cycles. Machine busy % is the whole machine over the run "
+               "(/proc/stat); other work = machine busy minus this swarm's processes.\n")
+    out.append("## Latency (realtime)\n")
+    out.append(table(["N", "agents/proc", "sense-to-actuate p50 ms", "p99 ms", "max ms", "commands",
+                      "state age at cycle p50 ms", "p99 ms", "period error p50 ms", "p99 ms", "max ms", "periods recorded"],
+                     [[r["vehicles"], r["agents_per_process"], (r["latency_ms"] or {}).get("p50"),
+                       (r["latency_ms"] or {}).get("p99"), (r["latency_ms"] or {}).get("max"), r["commands_received"],
+                       (r["state_age_ms"] or {}).get("p50"), (r["state_age_ms"] or {}).get("p99"),
+                       (r["period_error_ms"] or {}).get("p50"), (r["period_error_ms"] or {}).get("p99"),
+                       (r["period_error_ms"] or {}).get("max"), r["periods_recorded"]] for r in doc["realtime"]]))
+    out.append("\n## Discovery (launch until sim_world matched every agent and state reader)\n")
+    out.append(table(["N", "agents/proc", "processes", "launches", "median s", "min s", "max s",
+                      "after sim participant up (median s)", "start timeouts"],
+                     [[d["vehicles"], d["agents_per_process"], d["processes"], d["launches"], d["median_s"], d["min_s"],
+                       d["max_s"], d["after_sim_participant_up_median_s"], d["start_timeouts"]] for d in doc["discovery"]]))
+    if doc.get("ablation"):
+        out.append("\n## Lockstep ablation (grid_10, own launch, one knob at a time)\n")
+        out.append(table(["variant", "recorder", "status every", "transport", "agents/proc", "speed (median)", "runs",
+                          "latency p50 ms", "machine busy %"],
+                         [[a["variant"], a["recorder"], a["status_every"], a["transport"], a["agents_per_process"],
+                           a["speed_factor_median"], " ".join(fmt(x) for x in a["speed_factor_runs"]),
+                           a["latency_ms_p50_median"], a["machine_busy_pct_median"]] for a in doc["ablation"]]))
+    if doc.get("micro"):
+        out.append("\n## Micro benchmarks (Google Benchmark, median)\n")
+        rows = []
+        for name, b in doc["micro"]["benchmarks"].items():
+            extra = ", ".join(f"{k}={fmt(v)}" for k, v in b.items() if k not in ("real_time", "cpu_time", "time_unit"))
+            rows.append([name, f"{b['real_time']:.4g} {b['time_unit']}", f"{b['cpu_time']:.4g} {b['time_unit']}", extra])
+        out.append(table(["benchmark", "wall", "CPU", "counters"], rows))
+        out.append(f"\nGoogle Benchmark library build type: {doc['micro']['context'].get('library_build_type')}.\n")
+    return "\n".join(out) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    for a in ("--work", "--build", "--root", "--out", "--load-start", "--load-end"):
+        ap.add_argument(a, required=True)
+    ap.add_argument("--t-start", type=float, required=True)
+    ap.add_argument("--t-end", type=float, required=True)
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args()
+    entries = []
+    manifest = os.path.join(args.work, "manifest.jsonl")
+    if os.path.exists(manifest):
+        with open(manifest) as f:
+            entries = [json.loads(line) for line in f if line.strip()]
+    runs = [parse_run(e) for e in entries]
+    micro = micro_section(args.work)
+    lockstep = lockstep_section([r for r in runs if r["section"] == "lockstep"], micro)
+    realtime = realtime_section([r for r in runs if r["section"] == "realtime"])
+    doc = {
+        "date": dt.datetime.fromtimestamp(args.t_start).isoformat(timespec="seconds"),
+        "run_time_s": round(args.t_end - args.t_start),
+        "repeats": args.repeats,
+        "machine": machine(args),
+        "targets": [],
+        "peers": PEERS,
+        "micro": micro,
+        "lockstep": lockstep,
+        "realtime": realtime,
+        "discovery": discovery_section([r for r in runs if r["section"] in ("lockstep", "realtime")]),
+        "ablation": ablation_section([r for r in runs if r["section"] == "ablation"]),
+        "runs": [{k: v for k, v in r.items() if k not in ("processes",)} | {"processes": r.get("processes")} for r in runs],
+        "work_dir": args.work,
+    }
+    doc["targets"] = targets(lockstep, realtime, [r for r in realtime if r["agents_per_process"] == 1])
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "latest.json"), "w") as f:
+        json.dump(doc, f, indent=1)
+    with open(os.path.join(args.out, "latest.md"), "w") as f:
+        f.write(markdown(doc))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,338 @@
+#!/usr/bin/env bash
+# Runs every benchmark of the swarm and writes bench/results/latest.json (every
+# figure + the machine) and bench/results/latest.md (tables).
+#
+#   bench/run_all.sh [--quick] [--repeats N] [--skip-build] [--work DIR] [--only LIST] [--no-wait]
+#
+# --no-wait: do not wait (up to 120 s in all) for other work on the machine to
+# calm down before each multi-process run.
+#
+# Sections (--only takes a comma list of these):
+#   micro     Google Benchmark micro benchmarks + in-process whole-swarm speed
+#   lockstep  paper_delta / grid_10 / grid_30 flown by the real processes via
+#             deploy/run_swarm.sh --clock lockstep, median of --repeats runs,
+#             plus the same swarms with all agents in one process
+#   realtime  N = 3, 10, 30 (one agent per process) and N = 100 (25 and 10 per
+#             process) at 100 Hz, --clock realtime: late cycles, CPU, RSS,
+#             threads per process, sense-to-actuate latency, loop period error
+#   ablation  lockstep grid_10 without the recorder, without agent status, on
+#             UDP only: where the lockstep time goes
+# Discovery times come from every launch of the lockstep and realtime sections.
+#
+# DDS domains 110-129 only. Every process this script starts is stopped on
+# exit (trap), also on Ctrl-C. Total run time: ~10-13 minutes (--quick: ~4).
+set -uo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${SWARM_BUILD_DIR:-$ROOT/build}"
+RESULTS="$ROOT/bench/results"
+SCEN="$ROOT/deploy/scenarios"
+REPEATS=3
+QUICK=0
+SKIP_BUILD=0
+WORK=""
+ONLY="micro,lockstep,realtime,ablation"
+WAIT_BUDGET=120   # s, total time we may wait for other work on the machine to calm down
+
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) QUICK=1; REPEATS=1; shift;;
+    --repeats) REPEATS="${2:-3}"; shift 2;;
+    --skip-build) SKIP_BUILD=1; shift;;
+    --work) WORK="${2:-}"; shift 2;;
+    --only) ONLY="${2:-}"; shift 2;;
+    --no-wait) WAIT_BUDGET=0; shift;;
+    -h|--help) sed -n "2,24p" "$0"; exit 0;;
+    *) echo "run_all: unknown option '$1' (see --help)" >&2; exit 2;;
+  esac
+done
+want() { [[ ",$ONLY," == *",$1,"* ]]; }
+
+[ -n "$WORK" ] || WORK="$(mktemp -d /tmp/swarm_bench.XXXXXX)"
+mkdir -p "$WORK" "$RESULTS"
+MANIFEST="$WORK/manifest.jsonl"
+: > "$MANIFEST"
+log() { echo "[$(date +%H:%M:%S)] run_all: $*" >&2; }
+
+# ------------------------------------------------------------ process hygiene
+# Every pid we start (launchers, simulator, agents, recorders, samplers) is
+# listed here; cleanup TERMs them, waits up to 5 s, then KILLs what is left.
+STARTED=()
+track() { STARTED+=("$1"); }
+children_of() { pgrep -P "$1" 2>/dev/null || true; }
+cleanup() {
+  local pids=() p c
+  for p in "${STARTED[@]}"; do
+    kill -0 "$p" 2>/dev/null || continue
+    pids+=("$p")
+    for c in $(children_of "$p"); do pids+=("$c"); done
+  done
+  [ ${#pids[@]} -eq 0 ] && return
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for _ in $(seq 50); do
+    local alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+}
+on_exit() { cleanup; }
+on_signal() { log "interrupted: stopping every process started"; cleanup; exit 130; }
+trap on_exit EXIT
+trap on_signal INT TERM
+
+# Stops the given pids (TERM, 5 s grace, KILL) and reaps them.
+stop_pids() {
+  local p
+  for p in "$@"; do kill -TERM "$p" 2>/dev/null; done
+  for _ in $(seq 50); do
+    local alive=0
+    for p in "$@"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for p in "$@"; do kill -KILL "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
+}
+
+now() { date +%s.%N; }
+# "busy total" jiffies of the whole machine (/proc/stat), to tell our load from other work's.
+cpu_jiffies() { awk '/^cpu /{t=0; for(i=2;i<=NF;i++) t+=$i; print t-$5-$6, t}' /proc/stat; }
+machine_fields() {  # JSON fields for the manifest: load average and machine busy share over [start, end]
+  local b0="$1" t0="$2" b1 t1
+  read -r b1 t1 < <(cpu_jiffies)
+  echo "\"machine_busy_pct\": $(awk -v b="$((b1 - b0))" -v t="$((t1 - t0))" -v n="$(nproc)" 'BEGIN{printf "%.1f", (t > 0) ? 100*n*b/t : 0}'), \"loadavg_end\": \"$(cut -d' ' -f1-3 /proc/loadavg)\""
+}
+
+# ----------------------------------------------------------------- sampling
+# sample_procs OUT ROOT_PID|@PIDFILE: every 0.5 s, one line per process:
+#   wall_s pid comm utime_ticks stime_ticks rss_kB threads
+# With a root pid it follows that process's children and grandchildren
+# (deploy/run_swarm.sh's processes); with @file it reads the pids from the file.
+sample_procs() {
+  local out="$1" src="$2"
+  while :; do
+    local pids=() t p
+    if [[ "$src" == @* ]]; then
+      mapfile -t pids < "${src#@}"
+    else
+      kill -0 "$src" 2>/dev/null || break
+      for p in $(children_of "$src"); do pids+=("$p"); for c in $(children_of "$p"); do pids+=("$c"); done; done
+    fi
+    t=$(now)
+    for p in "${pids[@]}"; do
+      [ -r "/proc/$p/stat" ] || continue
+      local stat rss=0 threads=0 line
+      stat=$(cat "/proc/$p/stat" 2>/dev/null) || continue
+      while read -r line; do
+        case "$line" in
+          VmRSS:*) rss=${line//[!0-9]/};;
+          Threads:*) threads=${line//[!0-9]/};;
+        esac
+      done < "/proc/$p/status" 2>/dev/null
+      # comm is field 2 in parentheses; utime/stime are fields 14/15.
+      local rest="${stat#*) }"
+      local f=($rest)
+      local comm="${stat#*(}"; comm="${comm%%)*}"
+      echo "$t $p $comm ${f[11]} ${f[12]} $rss $threads"
+    done >> "$out"
+    sleep 0.5
+  done
+}
+
+manifest() { echo "$1" >> "$MANIFEST"; }
+
+# The machine is shared: before a multi-process run, wait (at most 15 s per
+# run, WAIT_BUDGET s in all) until the whole machine was < 50 % busy over 1 s.
+# Each run records the machine's busy share, so the report shows the conditions.
+quiet_wait() {
+  local waited=0 b0 t0 b1 t1 busy
+  while [ "$WAIT_BUDGET" -gt 0 ] && [ $waited -lt 15 ]; do
+    read -r b0 t0 < <(cpu_jiffies); sleep 1; read -r b1 t1 < <(cpu_jiffies)
+    busy=$(( t1 > t0 ? 100 * $(nproc) * (b1 - b0) / (t1 - t0) : 0 ))
+    [ "$busy" -lt 50 ] && return
+    waited=$((waited + 1)); WAIT_BUDGET=$((WAIT_BUDGET - 1))
+  done
+}
+
+scenario_ids() {  # the same parse deploy/run_swarm.sh uses
+  awk '/^vehicles:/{v=1;next} v&&/^[^ #-]/{v=0} v&&/id:/{match($0,/id: *[0-9]+/); s=substr($0,RSTART,RLENGTH); gsub(/[^0-9]/,"",s); print s}' "$1"
+}
+
+# ------------------------------------------------------------------- build
+if [ $SKIP_BUILD -eq 0 ]; then
+  log "building (make -C $BUILD -j2 micro_bench sim_world agent ground_station)"
+  make -C "$BUILD" -j2 micro_bench sim_world agent ground_station > "$WORK/build.log" 2>&1 ||
+    { log "build failed, see $WORK/build.log"; exit 1; }
+fi
+for exe in sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench; do
+  [ -x "$BUILD/$exe" ] || { log "$BUILD/$exe missing"; exit 1; }
+done
+LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg)"
+T_START=$(now)
+log "work directory $WORK"
+
+# ------------------------------------------------------------------- micro
+if want micro; then
+  log "micro benchmarks (Google Benchmark, $REPEATS repetitions, medians)"
+  reps=$REPEATS; [ "$reps" -lt 1 ] && reps=1
+  "$BUILD/bench/micro_bench" --benchmark_format=json --benchmark_out="$WORK/micro.json" \
+    --benchmark_out_format=json --benchmark_repetitions="$reps" --benchmark_min_time=0.3 \
+    > "$WORK/micro.stdout" 2> "$WORK/micro.stderr" & mb=$!
+  track $mb
+  wait $mb || log "micro_bench exited with $? (see $WORK/micro.stderr)"
+fi
+
+# ---------------------------------------------------------------- lockstep
+# run_swarm_once SECTION SCENARIO CLOCK DURATION DOMAIN PER_PROC LABEL
+run_swarm_once() {
+  local section="$1" name="$2" clock="$3" duration="$4" domain="$5" per="$6" label="$7"
+  local dir="$WORK/$section/$label" t0 t1 rc
+  rm -rf "$dir"; mkdir -p "$(dirname "$dir")"
+  quiet_wait
+  local b0 j0; read -r b0 j0 < <(cpu_jiffies)
+  t0=$(now)
+  "$ROOT/deploy/run_swarm.sh" "$SCEN/$name.yaml" --clock "$clock" --duration "$duration" --domain "$domain" \
+    --agents-per-process "$per" --run-dir "$dir" --build-dir "$BUILD" --quiet > "$WORK/$section/$label.out" 2>&1 &
+  local rs=$!
+  track $rs
+  sample_procs "$WORK/$section/$label.samples" "$rs" & local sp=$!
+  track $sp
+  wait $rs; rc=$?
+  t1=$(now)
+  stop_pids $sp
+  manifest "{\"section\": \"$section\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"$clock\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"launcher\": \"deploy/run_swarm.sh\", \"run_dir\": \"$dir\", \"samples\": \"$WORK/$section/$label.samples\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
+  log "  $label: rc $rc, $(grep -ho 'end at .*real time)' "$dir/sim_world.log" 2>/dev/null | head -1)"
+}
+
+if want lockstep; then
+  log "lockstep speed via deploy/run_swarm.sh ($REPEATS runs each)"
+  if [ $QUICK -eq 1 ]; then DL=(20 10 5); else DL=(60 20 10); fi
+  domain=110
+  i=0
+  for name in paper_delta grid_10 grid_30; do
+    for r in $(seq "$REPEATS"); do
+      run_swarm_once lockstep "$name" lockstep "${DL[$i]}" $domain 1 "${name}_p1_r$r"
+      domain=$(( domain == 112 ? 110 : domain + 1 ))
+    done
+    i=$((i + 1))
+  done
+  # All agents in one process: the batching the realtime N = 100 run needs.
+  for r in $(seq "$REPEATS"); do
+    run_swarm_once lockstep grid_10 lockstep "${DL[1]}" $domain 10 "grid_10_p10_r$r"; domain=$(( domain == 112 ? 110 : domain + 1 ))
+    run_swarm_once lockstep grid_30 lockstep "${DL[2]}" $domain 30 "grid_30_p30_r$r"; domain=$(( domain == 112 ? 110 : domain + 1 ))
+  done
+fi
+
+# ---------------------------------------------------------------- realtime
+# The same command lines deploy/run_swarm.sh uses, launched here so that the
+# pids are known for sampling, with one difference: the recorder
+# (ground_station record) runs on --transport udp. With Fast DDS 2.9 data
+# sharing, a burst of AgentStatus samples from a process hosting several agents
+# can recycle a payload while the recorder deserialises it, and the recorder
+# aborts (fastcdr BadParamException, see docs/performance.md); over UDP it gets
+# its own copy. The control loop (sim_world <-> agents) is untouched: --transport local.
+launch_realtime() {
+  local name="$1" per="$2" duration="$3" domain="$4" label="$5" status_every="${6:-1}"
+  local dir="$WORK/realtime/$label" scen="$SCEN/$name.yaml"
+  rm -rf "$dir"; mkdir -p "$dir"
+  cp "$scen" "$dir/scenario.yaml"
+  mapfile -t ids < <(scenario_ids "$scen")
+  local groups=() k
+  for ((k = 0; k < ${#ids[@]}; k += per)); do groups+=("$(IFS=,; echo "${ids[*]:k:per}")"); done
+  local nprocs=${#groups[@]} pids=() t0 t1 rc b0 j0
+  quiet_wait
+  read -r b0 j0 < <(cpu_jiffies)
+  t0=$(now)
+  "$BUILD/sim_world/sim_world" "$scen" --clock realtime --domain "$domain" --transport local \
+    --min-state-readers $((nprocs + 1)) --duration "$duration" --stats "$dir/sim_stats.json" > "$dir/sim_world.log" 2>&1 &
+  local sim=$!; track $sim; pids+=($sim)
+  for g in "${groups[@]}"; do
+    "$BUILD/agents/agent" "$scen" --ids "$g" --domain "$domain" --transport local --status-every "$status_every" \
+      > "$dir/agent_${g//,/_}.log" 2>&1 &
+    track $!; pids+=($!)
+  done
+  "$BUILD/ground_station/ground_station" --domain "$domain" --transport udp record "$scen" --run-dir "$dir" \
+    --duration "$duration" --quiet --idle-timeout 30 > "$dir/ground_station.out" 2> "$dir/ground_station.log" &
+  local gs=$!; track $gs; pids+=($gs)
+  printf '%s\n' "${pids[@]}" > "$dir/pids"
+  sample_procs "$dir/samples" "@$dir/pids" & local sp=$!
+  track $sp
+  # sim_world ends by itself after the duration (start timeout 30 s).
+  local limit=$(( ${duration%.*} + 90 ))
+  for _ in $(seq $((limit * 10))); do kill -0 $sim 2>/dev/null || break; sleep 0.1; done
+  wait $sim; rc=$?
+  t1=$(now)
+  # The recorder ends by itself at --duration (it flushes its CSVs): give it 10 s.
+  for _ in $(seq 100); do kill -0 $gs 2>/dev/null || break; sleep 0.1; done
+  stop_pids "${pids[@]:1}"
+  stop_pids $sp
+  manifest "{\"section\": \"realtime\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"realtime\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"agent_processes\": $nprocs, \"status_every\": $status_every, \"launcher\": \"bench/run_all.sh (recorder on udp)\", \"run_dir\": \"$dir\", \"samples\": \"$dir/samples\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
+  log "  $label: sim rc $rc, $(grep -ho 'end at .*' "$dir/sim_world.log" 2>/dev/null | head -1 | cut -c1-160)"
+}
+
+if want realtime; then
+  if [ $QUICK -eq 1 ]; then DR=8; else DR=15; fi
+  log "realtime scale and latency (${DR} s each)"
+  launch_realtime paper_delta 1 $DR 120 rt_n3_p1
+  launch_realtime grid_10 1 $DR 121 rt_n10_p1
+  launch_realtime grid_30 1 $DR 122 rt_n30_p1
+  launch_realtime grid_100 25 $DR 123 rt_n100_p25
+  launch_realtime grid_100 10 $DR 124 rt_n100_p10
+fi
+
+# ---------------------------------------------------------------- ablation
+# Own launch of a lockstep grid_10 with one knob changed at a time.
+launch_lockstep_variant() {
+  local label="$1" domain="$2" recorder="$3" status_every="$4" transport="$5" per="${6:-1}"
+  local name=grid_10 duration=20 dir="$WORK/ablation/$label" scen="$SCEN/grid_10.yaml"
+  [ $QUICK -eq 1 ] && duration=10
+  rm -rf "$dir"; mkdir -p "$dir"
+  mapfile -t ids < <(scenario_ids "$scen")
+  local groups=() k
+  for ((k = 0; k < ${#ids[@]}; k += per)); do groups+=("$(IFS=,; echo "${ids[*]:k:per}")"); done
+  local nprocs=${#groups[@]} readers=${#groups[@]} pids=() t0 t1 rc
+  [ "$recorder" = yes ] && readers=$((readers + 1))
+  quiet_wait
+  local b0 j0; read -r b0 j0 < <(cpu_jiffies)
+  t0=$(now)
+  "$BUILD/sim_world/sim_world" "$scen" --clock lockstep --domain "$domain" --transport "$transport" \
+    --min-state-readers $readers --duration "$duration" --stats "$dir/sim_stats.json" > "$dir/sim_world.log" 2>&1 &
+  local sim=$!; track $sim; pids+=($sim)
+  for g in "${groups[@]}"; do
+    "$BUILD/agents/agent" "$scen" --ids "$g" --domain "$domain" --transport "$transport" --status-every "$status_every" \
+      > "$dir/agent_${g//,/_}.log" 2>&1 &
+    track $!; pids+=($!)
+  done
+  if [ "$recorder" = yes ]; then
+    "$BUILD/ground_station/ground_station" --domain "$domain" --transport "$transport" record "$scen" --run-dir "$dir" \
+      --duration "$duration" --quiet --idle-timeout 30 > "$dir/ground_station.out" 2> "$dir/ground_station.log" &
+    track $!; pids+=($!)
+  fi
+  for _ in $(seq 900); do kill -0 $sim 2>/dev/null || break; sleep 0.1; done
+  wait $sim; rc=$?
+  t1=$(now)
+  stop_pids "${pids[@]:1}"
+  manifest "{\"section\": \"ablation\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"lockstep\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"recorder\": \"$recorder\", \"status_every\": $status_every, \"transport\": \"$transport\", \"launcher\": \"bench/run_all.sh\", \"run_dir\": \"$dir\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
+  log "  $label: rc $rc, $(grep -ho 'end at .*real time)' "$dir/sim_world.log" 2>/dev/null | head -1)"
+}
+
+if want ablation; then
+  log "lockstep ablations on grid_10 ($REPEATS runs each)"
+  for r in $(seq "$REPEATS"); do
+    launch_lockstep_variant "baseline_r$r" 125 yes 1 local
+    launch_lockstep_variant "no_recorder_r$r" 126 no 1 local
+    launch_lockstep_variant "no_status_r$r" 127 yes 0 local
+    launch_lockstep_variant "no_recorder_no_status_r$r" 128 no 0 local
+    launch_lockstep_variant "udp_only_r$r" 129 yes 1 udp
+    launch_lockstep_variant "one_process_no_recorder_no_status_r$r" 126 no 0 local 10
+  done
+fi
+
+LOAD_END="$(cut -d' ' -f1-3 /proc/loadavg)"
+T_END=$(now)
+log "writing $RESULTS/latest.json and latest.md"
+python3 "$ROOT/bench/report.py" --work "$WORK" --build "$BUILD" --root "$ROOT" --out "$RESULTS" \
+  --load-start "$LOAD_START" --load-end "$LOAD_END" --t-start "$T_START" --t-end "$T_END" --repeats "$REPEATS" \
+  || { log "report failed"; exit 1; }
+log "done in $(python3 -c "print(round($T_END - $T_START))") s; raw runs in $WORK"
