@@ -272,6 +272,10 @@ void BM_InProcessRun(benchmark::State& state, const std::string& name, double si
   }
   state.counters["vehicles"] = static_cast<double>(scenario.vehicles.size());
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  // Simulated seconds per iteration: with cpu_time this gives sim s per CPU s,
+  // which other work on a shared machine disturbs far less than wall time.
+  state.counters["sim_s_per_iteration"] =
+      benchmark::Counter(simulated / static_cast<double>(state.iterations()), benchmark::Counter::kAvgThreads);
 }
 BENCHMARK_CAPTURE(BM_InProcessRun, paper_delta, std::string("paper_delta"), 20.0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_InProcessRun, grid_10, std::string("grid_10"), 20.0)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -101,7 +101,7 @@ def parse_sim_log(path, launch):
 
 def parse_agent_logs(run_dir):
     overruns, processes, stopped = 0, 0, 0
-    for name in os.listdir(run_dir):
+    for name in (os.listdir(run_dir) if os.path.isdir(run_dir) else []):
         if not (name.startswith("agent") and name.endswith(".log")):
             continue
         processes += 1
@@ -386,6 +386,7 @@ def machine(args):
         "fastcdr": run("dpkg-query -W -f='${Version}' libfastcdr-dev 2>/dev/null") or None,
         "fastddsgen": run("dpkg-query -W -f='${Version}' fastddsgen 2>/dev/null") or None,
         "google_benchmark": run("dpkg-query -W -f='${Version}' libbenchmark-dev 2>/dev/null") or None,
+        "binaries_sha256": read_text(os.path.join(args.build, "binaries.sha256")).split("\n")[:-1] or None,
         "load_average_start": args.load_start, "load_average_end": args.load_end,
         "note": "2 cores shared with other work: figures are noisy; medians of repeated runs",
     }

@@ -165,9 +165,19 @@ if [ $SKIP_BUILD -eq 0 ]; then
   make -C "$BUILD" -j2 micro_bench sim_world agent ground_station > "$WORK/build.log" 2>&1 ||
     { log "build failed, see $WORK/build.log"; exit 1; }
 fi
+# The build tree is shared with other work that may relink while we run: take a
+# snapshot of the executables (same layout, so run_swarm.sh --build-dir works)
+# and run every benchmark from it.
+SNAP="$WORK/bin"
 for exe in sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench; do
+  for _ in $(seq 60); do [ -x "$BUILD/$exe" ] && break; sleep 1; done  # a relink in progress
   [ -x "$BUILD/$exe" ] || { log "$BUILD/$exe missing"; exit 1; }
+  mkdir -p "$SNAP/$(dirname "$exe")"
+  cp -p "$BUILD/$exe" "$SNAP/$exe" || { log "cannot copy $BUILD/$exe"; exit 1; }
 done
+cp -p "$BUILD/CMakeCache.txt" "$SNAP/" 2>/dev/null
+( cd "$SNAP" && sha256sum sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench > binaries.sha256 )
+BUILD="$SNAP"
 LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg)"
 T_START=$(now)
 log "work directory $WORK"

@@ -99,7 +99,7 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator("127.0.0.1"));
     qos.wire_protocol().default_unicast_locator_list.push_back(udp_locator("127.0.0.1"));
-    builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 500000000);
+    // EXPERIMENT builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 500000000);
   }
   for (const auto& peer : options_.peers) builtin.initialPeersList.push_back(udp_locator(peer));
   if (options_.faults.enabled()) {

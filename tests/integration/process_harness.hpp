@@ -35,7 +35,9 @@ inline std::string scratch_dir(const std::string& test_name) {
 
 class Process {
  public:
-  Process(std::vector<std::string> argv, const std::string& log_path) : argv_(std::move(argv)) {
+  // stdin_path: a file to feed as standard input (empty: none).
+  Process(std::vector<std::string> argv, const std::string& log_path, const std::string& stdin_path = "")
+      : argv_(std::move(argv)) {
     pid_ = ::fork();
     if (pid_ == 0) {
       ::setpgid(0, 0);
@@ -45,6 +47,10 @@ class Process {
         ::dup2(fileno(log), STDERR_FILENO);
       }
       ::close(STDIN_FILENO);
+      if (!stdin_path.empty()) {
+        FILE* in = std::fopen(stdin_path.c_str(), "r");
+        if (in) ::dup2(fileno(in), STDIN_FILENO);
+      }
       std::vector<char*> args;
       for (auto& a : argv_) args.push_back(a.data());
       args.push_back(nullptr);

@@ -188,6 +188,54 @@ TEST(Mission, BadInputIsRejectedAndTheFlightContinuesUnchanged) {
   EXPECT_EQ(count, 3);
 }
 
+TEST(Mission, ConsoleAppliesCommandsAndExplainsErrors) {
+  const std::string dir = scratch_dir("console");
+  FlyingSwarm f(dir, 76, scenario("paper_delta.yaml"), 100000);
+  ASSERT_TRUE(wait_for_sim_time(f.run, 10.0, 60.0));
+  std::ofstream(dir + "/console.in") << "help\nshow\ngoal --x 4 --y 1\ngoal --x nan --y 0\nformation --shape blob\n"
+                                        "obstacle add --id 5 --x -5 --y -5 --radius 0.3\nshow\nquit\n";
+  Process console({exe("ground_station/ground_station"), "--domain", "76", "console"}, dir + "/console.log", dir + "/console.in");
+  ASSERT_EQ(console.wait(60.0), 0) << read_text(dir + "/console.log");
+  const std::string out = read_text(dir + "/console.log");
+  EXPECT_NE(out.find("obstacle add --id N"), std::string::npos) << "help lists the commands";
+  EXPECT_NE(out.find("applied: goal -> (4, 1)"), std::string::npos) << out;
+  EXPECT_NE(out.find("rejected: goal is not a finite position"), std::string::npos) << out;
+  EXPECT_NE(out.find("error: formation.shape: unknown formation shape 'blob'"), std::string::npos) << out;
+  EXPECT_NE(out.find("obstacle 5 at (-5, -5) radius 0.3"), std::string::npos) << out;
+  ASSERT_TRUE(wait_for_sim_time(f.run, last_state_time(f.run) + 150.0, 60.0));
+  f.swarm.recorder->signal(SIGINT);
+  const auto s = f.finish();
+  EXPECT_DOUBLE_EQ(s["goal"][0].get<double>(), 4.0);
+  EXPECT_LT(s["goal_error_m"].get<double>(), 0.05);
+}
+
+// Issue: a 9-vehicle grid and a 6-vehicle ring converge to their shapes, no collision.
+class ShapeScenario : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(ShapeScenario, ConvergesWithoutCollision) {
+  const auto [name, domain] = GetParam();
+  const std::string dir = scratch_dir(name);
+  const std::string path = scenario(std::string(name) + ".yaml");
+  const Scenario sc = load_scenario(path);
+  Swarm swarm(dir, domain, path);
+  swarm.start_sim({"--clock", "lockstep", "--min-state-readers", std::to_string(sc.vehicles.size() + 1), "--duration", "400"});
+  for (const auto& v : sc.vehicles) swarm.start_agent(static_cast<int>(v.id));
+  swarm.start_recorder(dir + "/run", {"--until-settled", "--duration", std::to_string(sc.run.duration_s), "--quiet"});
+  ASSERT_EQ(swarm.recorder->wait(280.0), 0) << read_text(dir + "/ground_station.log");
+  const auto s = read_json(dir + "/run/summary.json");
+  EXPECT_TRUE(s["settled"].get<bool>());
+  EXPECT_LT(s["max_pair_error_m"].get<double>(), 0.05);
+  EXPECT_LT(s["goal_error_m"].get<double>(), 0.05);
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_EQ(s["pairs"].size(), sc.formation.edges.size());
+  // Every constrained distance is the shape's: check against the geometry, not the run.
+  for (const auto& p : s["pairs"]) EXPECT_NEAR(p["distance_m"].get<double>(), p["desired_m"].get<double>(), 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, ShapeScenario,
+                         ::testing::Values(std::make_pair("grid_9", 77), std::make_pair("ring_6", 78)),
+                         [](const auto& test_info) { return std::string(test_info.param.first); });
+
 // A scenario timeline replays identically in lockstep, and as the in-process run does.
 TEST(Mission, TimelineReplaysIdenticallyInLockstep) {
   const std::string dir = scratch_dir("timeline");
