@@ -250,17 +250,20 @@ def micro_section(work):
         for k, v in b.items():
             if k in ("neighbours", "constrained", "agents", "vehicles", "bytes", "sim_s_per_wall_s", "seconds_per_agent"):
                 item[k] = v
+        if b.get("sim_s_per_iteration") and b.get("cpu_time"):
+            scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b.get("time_unit", "ns")]
+            item["sim_s_per_cpu_s"] = b["sim_s_per_iteration"] / (b["cpu_time"] * scale)
         out[name] = item
     return {"context": {k: data.get("context", {}).get(k) for k in ("date", "num_cpus", "mhz_per_cpu", "library_build_type", "load_avg")},
             "repetitions_median_of": data.get("context", {}).get("repetitions", None), "benchmarks": out}
 
 
-def inprocess_speed(micro, scenario):
+def inprocess_speed(micro, scenario, key="sim_s_per_wall_s"):
     if not micro:
         return None
     for name, b in micro["benchmarks"].items():
         if name.startswith(f"BM_InProcessRun/{scenario}/"):
-            return b.get("sim_s_per_wall_s")
+            return b.get(key)
     return None
 
 
@@ -278,12 +281,15 @@ def lockstep_section(runs, micro):
         ok = [r for r in rs if r.get("stats")]
         speeds = [r["stats"]["speed_factor"] for r in ok]
         inproc = inprocess_speed(micro, scenario)
+        inproc_cpu = inprocess_speed(micro, scenario, "sim_s_per_cpu_s")
         sf = median(speeds)
         rows.append({
             "scenario": scenario, "vehicles": ok[0]["vehicles"] if ok else None, "agents_per_process": per,
             "runs": len(rs), "speed_factor_median": rnd(sf, 2), "speed_factor_runs": [rnd(s, 2) for s in speeds],
             "in_process_speed_factor": rnd(inproc, 1),
+            "in_process_sim_s_per_cpu_s": rnd(inproc_cpu, 1),
             "dds_slowdown_vs_in_process": rnd(inproc / sf, 1) if inproc and sf else None,
+            "dds_slowdown_vs_in_process_cpu": rnd(inproc_cpu / sf, 1) if inproc_cpu and sf else None,
             "wall_ms_per_tick_median": rnd(median([1e3 * r["stats"]["wall_time_s"] / max(1, r["stats"]["states_published"] - 1) for r in ok]), 3),
             "latency_ms_p50_median": rnd(median([r["stats"]["latency_ms"]["p50"] for r in ok]), 3),
             "latency_ms_p99_median": rnd(median([r["stats"]["latency_ms"]["p99"] for r in ok]), 3),
@@ -447,12 +453,13 @@ def markdown(doc):
                      [[t["target"], f"{fmt(t['value'])} {t['unit']}" + (f" ({t['config']})" if t.get("config") else ""),
                        "**yes**" if t["met"] else "**no**", t["gap"] or ""] for t in doc["targets"]]))
     out.append("\n## Lockstep speed (simulated s per wall s, real processes over DDS, deploy/run_swarm.sh)\n")
-    out.append(table(["scenario", "N", "agents/proc", "speed (median)", "runs", "in-process", "DDS slowdown",
+    out.append(table(["scenario", "N", "agents/proc", "speed (median)", "runs", "in-process (wall)",
+                      "in-process (sim s per CPU s)", "DDS slowdown (vs CPU)",
                       "wall ms/tick", "latency p50 ms", "latency p99 ms", "retransmits", "recorder crashes",
                       "machine busy %"],
                      [[r["scenario"], r["vehicles"], r["agents_per_process"], r["speed_factor_median"],
                        " ".join(fmt(x) for x in r["speed_factor_runs"]), r["in_process_speed_factor"],
-                       r["dds_slowdown_vs_in_process"], r["wall_ms_per_tick_median"], r["latency_ms_p50_median"],
+                       r["in_process_sim_s_per_cpu_s"], r["dds_slowdown_vs_in_process_cpu"], r["wall_ms_per_tick_median"], r["latency_ms_p50_median"],
                        r["latency_ms_p99_median"], " ".join(str(x) for x in r["retransmissions"]), r["recorder_crashes"],
                        r["machine_busy_pct_median"]]
                       for r in doc["lockstep"]]))

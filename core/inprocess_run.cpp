@@ -71,6 +71,7 @@ RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
     result.events.insert(result.events.end(), events.begin(), events.end());
   }
   result.final_mission = mission;
+  for (const auto& v : world.vehicles) result.final_vehicles.push_back({v.id, v.state, v.mode});
   return result;
 }
 

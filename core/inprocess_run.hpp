@@ -37,6 +37,7 @@ struct RunResult {
   double min_obstacle_clearance = 1e9;  // over the whole run, m
   std::uint64_t ticks = 0;
   Mission final_mission;
+  std::vector<VehicleSnapshot> final_vehicles;  // true states at the last tick
 };
 
 RunResult run_in_process(const Scenario& scenario, const InProcessOptions& options = {});
