@@ -68,11 +68,22 @@ AgentNode::~AgentNode() {
 }
 
 void AgentNode::on_state(const msg::SwarmState& s) {
+  std::uint64_t serial;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     latest_state_ = s;
     has_state_ = true;
-    ++state_serial_;
+    serial = ++state_serial_;
+  }
+  // Lockstep: answer right here on the DDS thread (saves a thread hand-off per
+  // tick). If the loop thread is busy, or this tick needs a mission revision
+  // not received yet, the loop thread answers instead (it may wait; we may not).
+  if (s.lockstep()) {
+    std::unique_lock<std::mutex> cycle(cycle_mutex_, std::try_to_lock);
+    if (cycle.owns_lock() && lockstep_cycle(s, false)) {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      handled_serial_ = std::max(handled_serial_, serial);
+    }
   }
   state_cv_.notify_all();
 }
@@ -150,12 +161,12 @@ void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<Vehi
 void AgentNode::publish_hold_status(Agent& a, std::int64_t now_ns) {
   if (!a.holding) {
     spdlog::warn("t={:.2f} no fresh swarm state for {} s: not commanding (the simulator's failsafe holds the vehicle)",
-                 sim_time_, input_timeout_s_);
+                 sim_time_.load(), input_timeout_s_);
     a.holding = true;
   }
   msg::AgentStatus st;
   st.vehicle_id(a.id);
-  st.sim_time(sim_time_);
+  st.sim_time(sim_time_.load());
   st.overruns(a.overruns);
   st.failsafe_hold(true);
   st.samples_rejected(mission_listener_->rejected());
@@ -164,13 +175,32 @@ void AgentNode::publish_hold_status(Agent& a, std::int64_t now_ns) {
 }
 
 void AgentNode::run_lockstep_step(const std::atomic<bool>& stop) {
-  msg::SwarmState s;
   {
     std::unique_lock<std::mutex> lock(state_mutex_);
     state_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return state_serial_ != handled_serial_ || stop.load(); });
     if (state_serial_ == handled_serial_) return;
-    handled_serial_ = state_serial_;
+  }
+  std::lock_guard<std::mutex> cycle(cycle_mutex_);
+  msg::SwarmState s;
+  std::uint64_t serial;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    if (state_serial_ == handled_serial_) return;  // the DDS thread answered it meanwhile
+    serial = state_serial_;
     s = latest_state_;
+  }
+  lockstep_cycle(s, true);
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  handled_serial_ = std::max(handled_serial_, serial);
+}
+
+bool AgentNode::lockstep_cycle(const msg::SwarmState& s, bool may_wait) {
+  const dds::MissionRevisions wanted{s.formation_revision(), s.goal_revision(), s.obstacles_revision()};
+  if (!mission_listener_->revisions().covers(wanted)) {
+    if (!may_wait) return false;
+    if (!mission_listener_->wait_for(wanted, options_.mission_wait_s))
+      spdlog::warn("tick {}: mission revisions {}/{}/{} not received in {} s; using what we have", s.tick(),
+                   wanted.formation, wanted.goal, wanted.obstacles, options_.mission_wait_s);
   }
   if (s.world_epoch() != epoch_) {
     if (epoch_ != 0) spdlog::warn("simulator restarted (new world epoch): following the new run");
@@ -182,20 +212,16 @@ void AgentNode::run_lockstep_step(const std::atomic<bool>& stop) {
     // Retransmitted tick: our answer may have been lost; send it again.
     for (auto& a : agents_)
       if (a.has_command && a.last_command.state_tick() == s.tick()) a.writer->write(a.last_command);
-    return;
+    return true;
   }
-  if (handled_any_ && s.tick() < handled_tick_) return;  // stale sample
-  const dds::MissionRevisions wanted{s.formation_revision(), s.goal_revision(), s.obstacles_revision()};
-  if (!mission_listener_->revisions().covers(wanted) && !mission_listener_->wait_for(wanted, options_.mission_wait_s))
-    spdlog::warn("tick {}: mission revisions {}/{}/{} not received in {} s; using what we have", s.tick(),
-                 wanted.formation, wanted.goal, wanted.obstacles, options_.mission_wait_s);
-  mission_dirty_.store(true);
+  if (handled_any_ && s.tick() < handled_tick_) return true;  // stale sample
   refresh_mission();
-  const auto vehicles = dds::snapshots_from_msg(s);
-  for (auto& a : agents_) cycle(a, s, vehicles, now);
+  snapshot_ = dds::snapshots_from_msg(s);
+  for (auto& a : agents_) cycle(a, s, snapshot_, now);
   handled_tick_ = s.tick();
   handled_any_ = true;
   sim_time_ = s.sim_time();
+  return true;
 }
 
 void AgentNode::run_realtime_cycle(std::int64_t now_ns) {
@@ -206,6 +232,7 @@ void AgentNode::run_realtime_cycle(std::int64_t now_ns) {
     have = has_state_;
     if (have) s = latest_state_;
   }
+  std::lock_guard<std::mutex> cycle_lock(cycle_mutex_);
   refresh_mission();
   const bool fresh = have && static_cast<double>(now_ns - s.wall_stamp_ns()) * 1e-9 <= input_timeout_s_;
   if (!fresh) {
@@ -217,8 +244,8 @@ void AgentNode::run_realtime_cycle(std::int64_t now_ns) {
     epoch_ = s.world_epoch();
   }
   sim_time_ = s.sim_time();
-  const auto vehicles = dds::snapshots_from_msg(s);
-  for (auto& a : agents_) cycle(a, s, vehicles, now_ns);
+  snapshot_ = dds::snapshots_from_msg(s);
+  for (auto& a : agents_) cycle(a, s, snapshot_, now_ns);
 }
 
 int AgentNode::run(const std::atomic<bool>& stop) {
@@ -254,7 +281,7 @@ int AgentNode::run(const std::atomic<bool>& stop) {
   }
   std::uint64_t overruns = 0;
   for (const auto& a : agents_) overruns += a.overruns;
-  spdlog::info("stopping at t={:.2f} s; {} overruns, {} mission samples rejected", sim_time_, overruns,
+  spdlog::info("stopping at t={:.2f} s; {} overruns, {} mission samples rejected", sim_time_.load(), overruns,
                mission_listener_->rejected());
   return 0;
 }

@@ -58,6 +58,7 @@ class AgentNode {
              std::int64_t now_ns);
   void publish_hold_status(Agent& agent, std::int64_t now_ns);
   void run_lockstep_step(const std::atomic<bool>& stop);
+  bool lockstep_cycle(const msg::SwarmState& state, bool may_wait);  // false: needs the mission, may not wait
   void run_realtime_cycle(std::int64_t now_ns);
 
   const Scenario scenario_;
@@ -74,6 +75,8 @@ class AgentNode {
   dds::MissionRevisions mission_revisions_;
   std::atomic<bool> mission_dirty_{true};
 
+  std::mutex cycle_mutex_;  // one cycle at a time (DDS thread or loop thread); guards what follows up to state_mutex_
+  std::vector<VehicleSnapshot> snapshot_;  // reused per cycle
   std::mutex state_mutex_;
   std::condition_variable state_cv_;
   msg::SwarmState latest_state_;
@@ -84,7 +87,7 @@ class AgentNode {
   std::uint64_t handled_tick_ = 0;
   bool handled_any_ = false;
   std::uint32_t epoch_ = 0;
-  double sim_time_ = 0.0;
+  std::atomic<double> sim_time_{0.0};
 };
 
 }  // namespace swarm

@@ -8,8 +8,11 @@
 // repeats and reports medians; nothing here asserts a time.
 #include <benchmark/benchmark.h>
 
+#include <condition_variable>
 #include <cstdlib>
 #include <map>
+#include <mutex>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -247,6 +250,42 @@ void BM_SwarmStateCdrRoundTrip(benchmark::State& state) {
   state.counters["bytes"] = static_cast<double>(size);
 }
 BENCHMARK(BM_SwarmStateCdrRoundTrip)->Arg(3)->Arg(30)->Arg(100);
+
+// --- what one thread hand-off costs on this machine ------------------------------
+
+// Round trip between two threads through a mutex + condition variable: two
+// wake-ups, the pattern every DDS listener -> loop thread hand-off in the
+// processes pays (sim_world's command listeners -> its tick loop, an agent's
+// state listener -> its cycle loop). The lockstep tick is a chain of such
+// hand-offs, so this bounds its speed from below.
+void BM_ThreadHandoffRoundTrip(benchmark::State& state) {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::uint64_t ping = 0, pong = 0;
+  bool stop = false;
+  std::thread echo([&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    while (true) {
+      cv.wait(lock, [&] { return stop || ping != pong; });
+      if (stop) return;
+      pong = ping;
+      cv.notify_all();
+    }
+  });
+  for (auto _ : state) {
+    std::unique_lock<std::mutex> lock(mutex);
+    ++ping;
+    cv.notify_all();
+    cv.wait(lock, [&] { return pong == ping; });
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    stop = true;
+  }
+  cv.notify_all();
+  echo.join();
+}
+BENCHMARK(BM_ThreadHandoffRoundTrip)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // --- the whole swarm in one process: the reference speed for the DDS lockstep run -
 

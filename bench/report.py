@@ -303,42 +303,88 @@ def lockstep_section(runs, micro):
     return rows
 
 
+def realtime_run(r):
+    s, st = r.get("stats") or {}, r.get("status") or {}
+    n = r.get("vehicles") or 0
+    ticks = max(1, (s.get("states_published") or 1) - 1)
+    sim_time = s.get("sim_time_s") or 0
+    # Agents keep cycling on the last state for input_timeout after the
+    # simulator stops, so more periods than N x T x rate may be recorded.
+    expected = max(n * sim_time * RATE_HZ, (st.get("periods") or 0))
+    overruns = r.get("agent_overruns", 0)
+    late_periods = st.get("late_periods", 0) or 0
+    periods = st.get("periods", 0) or 0
+    recorded_share = periods / expected if expected else None
+    # Late cycles: deadlines missed by more than a period (the agents' overrun
+    # counters, every cycle) plus recorded periods > 1.5 x nominal, scaled to
+    # every cycle when the recorder kept only part of them.
+    late_est = overruns + (late_periods / recorded_share if recorded_share else 0)
+    procs = r.get("processes") or {}
+    return {
+        "label": r["label"], "vehicles": n, "agents_per_process": r["agents_per_process"],
+        "agent_processes": r.get("agent_processes"), "status_every": r.get("status_every"),
+        "completed": r.get("completed"), "sim_time_s": sim_time, "speed_factor": rnd(s.get("speed_factor"), 4),
+        "sim_late_ticks": s.get("late_ticks"), "sim_late_ticks_pct": rnd(100.0 * (s.get("late_ticks") or 0) / ticks, 3),
+        "agent_cycles_expected": int(expected), "agent_overruns": overruns,
+        "late_periods_recorded": late_periods, "periods_recorded": periods,
+        "late_cycles_pct": rnd(100.0 * late_est / expected, 3) if expected else None,
+        "period_error_ms": st.get("period_error_ms"), "state_age_ms": st.get("state_age_ms"),
+        "latency_ms": s.get("latency_ms"), "commands_received": sum((s.get("commands_received") or {}).values()),
+        "collisions": s.get("collisions"), "recorder_crashed": r.get("recorder_crashed"),
+        "discovery_s": r.get("discovery_s"), "processes": procs,
+        "machine_busy_pct": r.get("machine_busy_pct"),
+        "other_work_cpu_pct": rnd(r["machine_busy_pct"] - procs["all_cpu_pct_sum"], 1)
+        if r.get("machine_busy_pct") is not None and procs.get("all_cpu_pct_sum") is not None else None,
+        "loadavg_end": r.get("loadavg_end"),
+    }
+
+
+def median_of(items, path):
+    values = []
+    for it in items:
+        v = it
+        for k in path:
+            v = v.get(k) if isinstance(v, dict) else None
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            values.append(v)
+    return median(values)
+
+
 def realtime_section(runs):
+    """One row per configuration: medians over its repeated runs (max of maxima)."""
     rows = []
-    for r in sorted(runs, key=lambda r: (r.get("vehicles") or 0, r["agents_per_process"])):
-        s, st = r.get("stats") or {}, r.get("status") or {}
-        n = r.get("vehicles") or 0
-        ticks = max(1, (s.get("states_published") or 1) - 1)
-        sim_time = s.get("sim_time_s") or 0
-        # Agents keep cycling on the last state for input_timeout after the
-        # simulator stops, so more periods than N x T x rate may be recorded.
-        expected = max(n * sim_time * RATE_HZ, (st.get("periods") or 0))
-        overruns = r.get("agent_overruns", 0)
-        late_periods = st.get("late_periods", 0) or 0
-        periods = st.get("periods", 0) or 0
-        recorded_share = periods / expected if expected else None
-        # Late cycles: deadlines missed by more than a period (agents' overrun
-        # counters, every cycle) plus recorded periods > 1.5 x nominal scaled to
-        # every cycle when the recorder kept only part of them.
-        late_est = overruns + (late_periods / recorded_share if recorded_share else 0)
-        rows.append({
-            "label": r["label"], "vehicles": n, "agents_per_process": r["agents_per_process"],
-            "agent_processes": r.get("agent_processes"), "status_every": r.get("status_every"),
-            "completed": r.get("completed"), "sim_time_s": sim_time, "speed_factor": rnd(s.get("speed_factor"), 4),
-            "sim_late_ticks": s.get("late_ticks"), "sim_late_ticks_pct": rnd(100.0 * (s.get("late_ticks") or 0) / ticks, 3),
-            "agent_cycles_expected": int(expected), "agent_overruns": overruns,
-            "late_periods_recorded": late_periods, "periods_recorded": periods,
-            "late_cycles_pct": rnd(100.0 * late_est / expected, 3) if expected else None,
-            "period_error_ms": st.get("period_error_ms"), "state_age_ms": st.get("state_age_ms"),
-            "latency_ms": s.get("latency_ms"), "commands_received": sum((s.get("commands_received") or {}).values()),
-            "collisions": s.get("collisions"), "recorder_crashed": r.get("recorder_crashed"),
-            "discovery_s": r.get("discovery_s"), "processes": r.get("processes"),
-            "machine_busy_pct": r.get("machine_busy_pct"),
-            "other_work_cpu_pct": rnd(r["machine_busy_pct"] - (r.get("processes") or {}).get("all_cpu_pct_sum", 0), 1)
-            if r.get("machine_busy_pct") is not None and (r.get("processes") or {}).get("all_cpu_pct_sum") is not None else None,
-            "loadavg_end": r.get("loadavg_end"),
-        })
-    return rows
+    per_run = [realtime_run(r) for r in runs]
+    for (n, per), rs in sorted(group_by(per_run, lambda r: (r["vehicles"], r["agents_per_process"])).items()):
+        row = {"vehicles": n, "agents_per_process": per, "agent_processes": rs[0]["agent_processes"],
+               "runs": len(rs), "completed_runs": sum(1 for r in rs if r["completed"]),
+               "status_every": rs[0]["status_every"], "labels": [r["label"] for r in rs]}
+        for key in ("speed_factor", "sim_late_ticks", "sim_late_ticks_pct", "agent_cycles_expected", "agent_overruns",
+                    "late_periods_recorded", "periods_recorded", "late_cycles_pct", "commands_received",
+                    "discovery_s", "machine_busy_pct", "other_work_cpu_pct"):
+            row[key] = rnd(median_of(rs, [key]), 4)
+        row["late_cycles_pct_runs"] = [r["late_cycles_pct"] for r in rs]
+        row["latency_ms"] = {"p50": rnd(median_of(rs, ["latency_ms", "p50"]), 3),
+                             "p99": rnd(median_of(rs, ["latency_ms", "p99"]), 3),
+                             "max": rnd(max([r["latency_ms"]["max"] for r in rs if r.get("latency_ms")] or [0]), 3)}
+        row["latency_ms_p99_runs"] = [rnd((r.get("latency_ms") or {}).get("p99"), 3) for r in rs]
+        row["period_error_ms"] = {"p50": rnd(median_of(rs, ["period_error_ms", "p50"]), 4),
+                                  "p99": rnd(median_of(rs, ["period_error_ms", "p99"]), 4),
+                                  "max": rnd(max([(r.get("period_error_ms") or {}).get("max") or 0 for r in rs]), 4)}
+        row["state_age_ms"] = {"p50": rnd(median_of(rs, ["state_age_ms", "p50"]), 3),
+                               "p99": rnd(median_of(rs, ["state_age_ms", "p99"]), 3)}
+        row["collisions"] = sum(r.get("collisions") or 0 for r in rs)
+        row["recorder_crashes"] = sum(1 for r in rs if r.get("recorder_crashed"))
+        procs = {}
+        for role in ("sim_world", "agent", "ground_station"):
+            keys = set()
+            for r in rs:
+                keys |= set((r["processes"].get(role) or {}).keys())
+            if keys:
+                procs[role] = {k: rnd(median_of(rs, ["processes", role, k]), 1) for k in sorted(keys)}
+        procs["all_cpu_pct_sum"] = rnd(median_of(rs, ["processes", "all_cpu_pct_sum"]), 1)
+        row["processes"] = procs
+        rows.append(row)
+    return rows, per_run
 
 
 def discovery_section(runs):
@@ -409,7 +455,7 @@ def targets(lockstep, realtime, latency_rows):
     if best100:
         r = min(best100, key=lambda r: r["late_cycles_pct"])
         v = r["late_cycles_pct"]
-        held = r["completed"] and abs((r["speed_factor"] or 0) - 1.0) < 0.01
+        held = r["completed_runs"] == r["runs"] and abs((r["speed_factor"] or 0) - 1.0) < 0.01
         met = held and v < 1.0 and (r["sim_late_ticks_pct"] or 0) < 1.0
         out.append({"target": "100 vehicles held in real time, < 1 % late cycles on 2 cores", "value": v, "unit": "%",
                     "config": f"{r['agents_per_process']} agents per process", "met": met,
@@ -470,24 +516,27 @@ def markdown(doc):
     for r in doc["realtime"]:
         p = r.get("processes") or {}
         sim, ag, gs = p.get("sim_world", {}), p.get("agent", {}), p.get("ground_station", {})
-        rows.append([r["vehicles"], r["agents_per_process"], r["agent_processes"], r["speed_factor"], r["completed"],
-                     r["late_cycles_pct"], r["agent_overruns"], r["sim_late_ticks"],
+        rows.append([r["vehicles"], r["agents_per_process"], r["agent_processes"], r["speed_factor"],
+                     f"{r['completed_runs']}/{r['runs']}", r["late_cycles_pct"],
+                     " ".join(fmt(x) for x in r["late_cycles_pct_runs"]), r["agent_overruns"], r["sim_late_ticks"],
                      sim.get("cpu_pct_median"), f"{fmt(ag.get('cpu_pct_median'), 1)} / {fmt(ag.get('cpu_pct_max'), 1)}",
                      gs.get("cpu_pct_median"), p.get("all_cpu_pct_sum"),
                      f"{fmt(sim.get('rss_mb_max'), 0)} / {fmt(ag.get('rss_mb_median'), 0)} / {fmt(gs.get('rss_mb_max'), 0)}",
                      f"{fmt(sim.get('threads_max'))} / {fmt(ag.get('threads_median'))} / {fmt(gs.get('threads_max'))}",
                      r["machine_busy_pct"], r["other_work_cpu_pct"]])
-    out.append(table(["N", "agents/proc", "agent procs", "speed", "completed", "late cycles %", "overruns",
+    out.append(table(["N", "agents/proc", "agent procs", "speed", "completed", "late cycles % (median)", "runs",
+                      "overruns",
                       "sim late ticks", "CPU % sim", "CPU % agent (median/max)", "CPU % recorder", "CPU % total",
                       "RSS MB sim/agent/rec", "threads sim/agent/rec", "machine busy %", "other work CPU %"], rows))
     out.append("\nCPU % is of one core (200 % = the whole machine). Late cycles % = (deadlines missed by more than a "
                "period + recorded periods > 15 ms) / expected cycles. Machine busy % is the whole machine over the run "
                "(/proc/stat); other work = machine busy minus this swarm's processes.\n")
     out.append("## Latency (realtime)\n")
-    out.append(table(["N", "agents/proc", "sense-to-actuate p50 ms", "p99 ms", "max ms", "commands",
+    out.append(table(["N", "agents/proc", "sense-to-actuate p50 ms", "p99 ms", "p99 per run", "max ms", "commands",
                       "state age at cycle p50 ms", "p99 ms", "period error p50 ms", "p99 ms", "max ms", "periods recorded"],
                      [[r["vehicles"], r["agents_per_process"], (r["latency_ms"] or {}).get("p50"),
-                       (r["latency_ms"] or {}).get("p99"), (r["latency_ms"] or {}).get("max"), r["commands_received"],
+                       (r["latency_ms"] or {}).get("p99"), " ".join(fmt(x) for x in r["latency_ms_p99_runs"]),
+                       (r["latency_ms"] or {}).get("max"), r["commands_received"],
                        (r["state_age_ms"] or {}).get("p50"), (r["state_age_ms"] or {}).get("p99"),
                        (r["period_error_ms"] or {}).get("p50"), (r["period_error_ms"] or {}).get("p99"),
                        (r["period_error_ms"] or {}).get("max"), r["periods_recorded"]] for r in doc["realtime"]]))
@@ -530,7 +579,7 @@ def main():
     runs = [parse_run(e) for e in entries]
     micro = micro_section(args.work)
     lockstep = lockstep_section([r for r in runs if r["section"] == "lockstep"], micro)
-    realtime = realtime_section([r for r in runs if r["section"] == "realtime"])
+    realtime, realtime_runs = realtime_section([r for r in runs if r["section"] == "realtime"])
     doc = {
         "date": dt.datetime.fromtimestamp(args.t_start).isoformat(timespec="seconds"),
         "run_time_s": round(args.t_end - args.t_start),
@@ -541,12 +590,15 @@ def main():
         "micro": micro,
         "lockstep": lockstep,
         "realtime": realtime,
+        "realtime_runs": realtime_runs,
         "discovery": discovery_section([r for r in runs if r["section"] in ("lockstep", "realtime")]),
         "ablation": ablation_section([r for r in runs if r["section"] == "ablation"]),
         "runs": [{k: v for k, v in r.items() if k not in ("processes",)} | {"processes": r.get("processes")} for r in runs],
         "work_dir": args.work,
     }
     doc["targets"] = targets(lockstep, realtime, [r for r in realtime if r["agents_per_process"] == 1])
+    doc["realtime_note"] = ("Realtime runs use bench/run_all.sh's own launch (deploy/run_swarm.sh's command lines) "
+                            "with the recorder on --transport udp; see docs/performance.md.")
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "latest.json"), "w") as f:
         json.dump(doc, f, indent=1)

@@ -282,13 +282,15 @@ launch_realtime() {
 }
 
 if want realtime; then
-  if [ $QUICK -eq 1 ]; then DR=8; else DR=15; fi
-  log "realtime scale and latency (${DR} s each)"
-  launch_realtime paper_delta 1 $DR 120 rt_n3_p1
-  launch_realtime grid_10 1 $DR 121 rt_n10_p1
-  launch_realtime grid_30 1 $DR 122 rt_n30_p1
-  launch_realtime grid_100 25 $DR 123 rt_n100_p25
-  launch_realtime grid_100 10 $DR 124 rt_n100_p10
+  if [ $QUICK -eq 1 ]; then DR=8; else DR=12; fi
+  log "realtime scale and latency (${DR} s each, $REPEATS runs each)"
+  for r in $(seq "$REPEATS"); do
+    launch_realtime paper_delta 1 $DR 120 "rt_n3_p1_r$r"
+    launch_realtime grid_10 1 $DR 121 "rt_n10_p1_r$r"
+    launch_realtime grid_30 1 $DR 122 "rt_n30_p1_r$r"
+    launch_realtime grid_100 25 $DR 123 "rt_n100_p25_r$r"
+    launch_realtime grid_100 10 $DR 124 "rt_n100_p10_r$r"
+  done
 fi
 
 # ---------------------------------------------------------------- ablation

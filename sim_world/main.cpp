@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--start-timeout", options.start_timeout_s, "wall seconds to wait for all agents before tick 0")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--min-state-readers", options.min_state_readers, "also wait for this many swarm/state readers (agent processes + recorders)")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--answer-timeout", options.answer_timeout_s, "lockstep: wall seconds an agent may take to answer a tick before it is declared lost")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--retransmit", options.retransmit_s,
+                 "lockstep: wall seconds between resends of a tick's state while answers are missing (lost samples)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--realtime-factor", options.realtime_factor, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--progress", options.progress_interval_s, "simulated seconds between progress lines")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--stats", options.stats_path, "write run statistics (rates, latency percentiles) to this JSON file");

@@ -1,0 +1,10 @@
+# expect: vehicle.mass_kg
+vehicle:
+  mass_kg: |
+    one
+    kilogram
+vehicles:
+  - {id: 1, position: [0, 0, 0]}
+  - {id: 2, position: [2, 0, 0]}
+formation:
+  distances: [[0, 2], [2, 0]]
