@@ -56,7 +56,7 @@ AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, cons
         *participant_, msg::command_topic_name(agents_[i].id), msg::kQosStreamWriter);
   }
   mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, known, scenario_.world.limits,
-                                                             [this] { mission_dirty_.store(true); state_cv_.notify_all(); });
+                                                             [this] { state_cv_.notify_all(); });
   state_reader_ = std::make_unique<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>>(
       *participant_, msg::kTopicSwarmState, msg::kQosStreamReader,
       [this](const msg::SwarmState& s, const dds::fdds::SampleInfo&) { on_state(s); });
@@ -89,9 +89,16 @@ void AgentNode::on_state(const msg::SwarmState& s) {
 }
 
 void AgentNode::refresh_mission() {
-  if (!mission_dirty_.exchange(false)) return;
-  const Mission m = mission_listener_->mission();
-  const dds::MissionRevisions r = mission_listener_->revisions();
+  // Compare revisions rather than trust a change flag: the flag is raised after
+  // the listener publishes the new revisions, so a cycle in between would run
+  // one tick on the old mission and break lockstep determinism.
+  const dds::MissionRevisions now = mission_listener_->revisions();
+  if (now.formation == mission_revisions_.formation && now.goal == mission_revisions_.goal &&
+      now.obstacles == mission_revisions_.obstacles)
+    return;
+  Mission m;
+  dds::MissionRevisions r;
+  mission_listener_->snapshot(m, r);
   if (r.formation != mission_revisions_.formation) {
     for (auto& a : agents_) a.formation = local_formation(m.formation, a.id);
     spdlog::info("formation '{}' revision {} (leader {}, {} edges)", m.formation.name, r.formation, m.formation.leader,

@@ -73,7 +73,6 @@ class AgentNode {
 
   Mission mission_;  // the loop thread's copy
   dds::MissionRevisions mission_revisions_;
-  std::atomic<bool> mission_dirty_{true};
 
   std::mutex cycle_mutex_;  // one cycle at a time (DDS thread or loop thread); guards what follows up to state_mutex_
   std::vector<VehicleSnapshot> snapshot_;  // reused per cycle

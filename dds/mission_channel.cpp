@@ -81,6 +81,12 @@ Mission MissionListener::mission() const {
   return mission_;
 }
 
+void MissionListener::snapshot(Mission& mission, MissionRevisions& revisions) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  mission = mission_;
+  revisions = revisions_;
+}
+
 MissionRevisions MissionListener::revisions() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return revisions_;

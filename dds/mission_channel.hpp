@@ -36,6 +36,7 @@ class MissionListener {
 
   Mission mission() const;            // current mission (revisions 0 where nothing yet)
   MissionRevisions revisions() const;
+  void snapshot(Mission& mission, MissionRevisions& revisions) const;  // both under one lock
   std::uint64_t rejected() const;     // samples that failed validation
   int writers_matched() const;        // mission writers discovered (someone holds a mission)
   // Waits (wall clock) until the mission holds at least `wanted`; false on timeout.
