@@ -10,6 +10,11 @@
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
+namespace {
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
 
 std::vector<VehicleId> parse_id_list(const std::string& text) {
   std::vector<VehicleId> ids;
@@ -83,6 +88,16 @@ void AgentNode::on_state(const msg::SwarmState& s) {
     if (cycle.owns_lock() && lockstep_cycle(s, false)) {
       std::lock_guard<std::mutex> lock(state_mutex_);
       handled_serial_ = std::max(handled_serial_, serial);
+    }
+  } else if (options_.sync_to_state) {
+    // Realtime, phase-locked to the state stream: run the cycle as the state
+    // arrives (sense-to-actuate is then the compute time, not up to a period
+    // of waiting), at most once per period; the deadline loop in run() is the
+    // watchdog for states that stop or come late.
+    const double since_last = static_cast<double>(steady_ns() - last_cycle_steady_ns_.load()) * 1e-9;
+    if (since_last >= 0.5 / rate_hz_) {
+      std::unique_lock<std::mutex> cycle(cycle_mutex_, std::try_to_lock);
+      if (cycle.owns_lock()) realtime_cycle(&s, dds::wall_clock_ns());
     }
   }
   state_cv_.notify_all();
@@ -196,6 +211,13 @@ void AgentNode::run_lockstep_step(const std::atomic<bool>& stop) {
     serial = state_serial_;
     s = latest_state_;
   }
+  // run() also calls this until the first state arrives, and that state may
+  // come from a realtime simulator. Answering it here would wait up to
+  // mission_wait_s (5 s) for the mission and then command from a state that
+  // old: measured, an agent whose mission came 4.6 s late left its vehicle
+  // uncommanded that long and then sent a command 4.59 s stale. The realtime
+  // loop takes it from here (it never waits for the mission).
+  if (!s.lockstep()) return;
   lockstep_cycle(s, true);
   std::lock_guard<std::mutex> lock(state_mutex_);
   handled_serial_ = std::max(handled_serial_, serial);
@@ -240,12 +262,18 @@ void AgentNode::run_realtime_cycle(std::int64_t now_ns) {
     if (have) s = latest_state_;
   }
   std::lock_guard<std::mutex> cycle_lock(cycle_mutex_);
+  realtime_cycle(have ? &s : nullptr, now_ns);
+}
+
+void AgentNode::realtime_cycle(const msg::SwarmState* state, std::int64_t now_ns) {
+  last_cycle_steady_ns_.store(steady_ns());
   refresh_mission();
-  const bool fresh = have && static_cast<double>(now_ns - s.wall_stamp_ns()) * 1e-9 <= input_timeout_s_;
+  const bool fresh = state && static_cast<double>(now_ns - state->wall_stamp_ns()) * 1e-9 <= input_timeout_s_;
   if (!fresh) {
-    if (have) for (auto& a : agents_) publish_hold_status(a, now_ns);
+    if (state) for (auto& a : agents_) publish_hold_status(a, now_ns);
     return;
   }
+  const msg::SwarmState& s = *state;
   if (s.world_epoch() != epoch_) {
     if (epoch_ != 0) spdlog::warn("simulator restarted (new world epoch)");
     epoch_ = s.world_epoch();
@@ -284,6 +312,13 @@ int AgentNode::run(const std::atomic<bool>& stop) {
       deadline += missed * period;
     }
     deadline += period;
+    if (options_.sync_to_state) {
+      // Watchdog: the state stream drives the cycles; run one here only when
+      // none ran for 1.5 periods (late or missing states: counted as overrun).
+      const double since_last = static_cast<double>(steady_ns() - last_cycle_steady_ns_.load()) * 1e-9;
+      if (since_last < 1.5 / rate_hz_) continue;
+      for (auto& a : agents_) ++a.overruns;
+    }
     run_realtime_cycle(dds::wall_clock_ns());
   }
   std::uint64_t overruns = 0;

@@ -30,6 +30,9 @@ struct AgentOptions {
   double duration_s = 0.0;        // sim s seen in swarm/state; 0: until stopped
   int status_every = 1;           // publish AgentStatus every n-th cycle
   double mission_wait_s = 5.0;    // lockstep: wall s to wait for the tick's mission revisions
+  // Realtime: true runs each cycle as its state arrives (at most rate_hz, the
+  // deadline loop as watchdog); false runs on the absolute-deadline timer alone.
+  bool sync_to_state = true;
 };
 
 class AgentNode {
@@ -60,6 +63,7 @@ class AgentNode {
   void run_lockstep_step(const std::atomic<bool>& stop);
   bool lockstep_cycle(const msg::SwarmState& state, bool may_wait);  // false: needs the mission, may not wait
   void run_realtime_cycle(std::int64_t now_ns);
+  void realtime_cycle(const msg::SwarmState* state, std::int64_t now_ns);  // cycle_mutex_ held
 
   const Scenario scenario_;
   const AgentOptions options_;
@@ -76,6 +80,7 @@ class AgentNode {
 
   std::mutex cycle_mutex_;  // one cycle at a time (DDS thread or loop thread); guards what follows up to state_mutex_
   std::vector<VehicleSnapshot> snapshot_;  // reused per cycle
+  std::atomic<std::int64_t> last_cycle_steady_ns_{0};
   std::mutex state_mutex_;
   std::condition_variable state_cv_;
   msg::SwarmState latest_state_;

@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
   app.add_option("--rate", options.rate_hz, "control rate, Hz (default: the scenario's agent.rate_hz)")->check(CLI::PositiveNumber);
   app.add_option("--input-timeout", options.input_timeout_s, "s; older swarm state stops commanding (default: scenario)")->check(CLI::PositiveNumber);
   app.add_option("--duration", options.duration_s, "stop after this many simulated seconds; 0 = until Ctrl-C")->check(CLI::NonNegativeNumber)->capture_default_str();
+  std::string sync = "state";
+  app.add_option("--sync", sync, "realtime: state = run each cycle as the state arrives (lowest latency; the "
+                 "deadline timer is the watchdog); timer = absolute-deadline timer only")
+      ->check(CLI::IsMember({"state", "timer"}))->capture_default_str();
   app.add_option("--status-every", options.status_every, "publish agent status every n-th cycle (0 = never)")->check(CLI::NonNegativeNumber)->capture_default_str();
   swarm::dds::add_common_flags(app, common);
   try {
@@ -26,6 +30,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;  // --help prints and exits 0; usage errors exit 2
   }
+  options.sync_to_state = sync == "state";
   std::string name;
   try {
     options.ids = !id_text.empty() ? swarm::parse_id_list(id_text) : std::vector<swarm::VehicleId>{};

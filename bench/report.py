@@ -174,7 +174,7 @@ def parse_samples(path, t_from, t_to):
         if len(window) >= 2 and window[-1][0] > window[0][0]:
             cpu = 100.0 * (window[-1][1] - window[0][1]) / (window[-1][0] - window[0][0])
         procs.append({"pid": pid, "role": comm, "cpu_pct": rnd(cpu, 1), "rss_mb": rnd(max(x[2] for x in s), 1),
-                      "threads": max(x[3] for x in s)})
+                      "threads": max(x[3] for x in s), "cpu_s_total": s[-1][1]})
     return procs
 
 
@@ -194,6 +194,7 @@ def summarize_procs(procs):
         }
     cpus = [p["cpu_pct"] for p in procs if p["cpu_pct"] is not None]
     out["all_cpu_pct_sum"] = rnd(sum(cpus), 1) if cpus else None
+    out["cpu_s_total"] = rnd(sum(p["cpu_s_total"] for p in procs), 3)  # CPU s since launch, at the last sample
     return out
 
 
@@ -227,6 +228,10 @@ def parse_run(entry):
         r["processes"] = summarize_procs(parse_samples(entry["samples"], t_from, t_to))
     if entry["clock"] == "realtime":
         r["status"] = parse_status(d, entry["duration_s"])
+    # Other work on the machine over the run: machine busy CPU minus this swarm's CPU, same window.
+    wall = entry["t_end"] - entry["t_launch"]
+    if entry.get("machine_busy_pct") is not None and r.get("processes") and wall > 0:
+        r["other_work_cpu_pct"] = rnd(entry["machine_busy_pct"] - 100.0 * r["processes"]["cpu_s_total"] / wall, 1)
     return r
 
 
@@ -299,6 +304,7 @@ def lockstep_section(runs, micro):
             "sim_time_s": [r.get("sim_time_s") for r in ok],
             "cpu_pct_sum_median": rnd(median([(r.get("processes") or {}).get("all_cpu_pct_sum") for r in ok]), 1),
             "machine_busy_pct_median": rnd(median([r.get("machine_busy_pct") for r in rs]), 1),
+            "other_work_cpu_pct_median": rnd(median([r.get("other_work_cpu_pct") for r in rs]), 1),
         })
     return rows
 
@@ -333,8 +339,7 @@ def realtime_run(r):
         "collisions": s.get("collisions"), "recorder_crashed": r.get("recorder_crashed"),
         "discovery_s": r.get("discovery_s"), "processes": procs,
         "machine_busy_pct": r.get("machine_busy_pct"),
-        "other_work_cpu_pct": rnd(r["machine_busy_pct"] - procs["all_cpu_pct_sum"], 1)
-        if r.get("machine_busy_pct") is not None and procs.get("all_cpu_pct_sum") is not None else None,
+        "other_work_cpu_pct": r.get("other_work_cpu_pct"),
         "loadavg_end": r.get("loadavg_end"),
     }
 
@@ -432,6 +437,7 @@ def machine(args):
         "kernel": platform.release(),
         "os": (re.search(r'PRETTY_NAME="(.*)"', read_text("/etc/os-release")) or [None, None])[1],
         "virtualization": run("systemd-detect-virt 2>/dev/null") or None,
+        "hypervisor_cpu_flag": " hypervisor" in (re.search(r"flags\s*:(.*)", cpuinfo) or [None, ""])[1],
         "compiler": run(f"{cxx[1]} --version | head -1") if cxx else None,
         "build_type": build_type[1] if build_type else None,
         "fastdds": run("dpkg-query -W -f='${Version}' libfastrtps-dev 2>/dev/null") or None,
@@ -476,6 +482,8 @@ def fmt(v, digits=2):
     if isinstance(v, bool):
         return "yes" if v else "no"
     if isinstance(v, float):
+        if v != 0 and abs(v) < 0.01:
+            return f"{v:.3g}"
         return f"{v:.{digits}f}"
     return str(v)
 
@@ -502,12 +510,12 @@ def markdown(doc):
     out.append(table(["scenario", "N", "agents/proc", "speed (median)", "runs", "in-process (wall)",
                       "in-process (sim s per CPU s)", "DDS slowdown (vs CPU)",
                       "wall ms/tick", "latency p50 ms", "latency p99 ms", "retransmits", "recorder crashes",
-                      "machine busy %"],
+                      "machine busy %", "other work CPU %"],
                      [[r["scenario"], r["vehicles"], r["agents_per_process"], r["speed_factor_median"],
                        " ".join(fmt(x) for x in r["speed_factor_runs"]), r["in_process_speed_factor"],
                        r["in_process_sim_s_per_cpu_s"], r["dds_slowdown_vs_in_process_cpu"], r["wall_ms_per_tick_median"], r["latency_ms_p50_median"],
                        r["latency_ms_p99_median"], " ".join(str(x) for x in r["retransmissions"]), r["recorder_crashes"],
-                       r["machine_busy_pct_median"]]
+                       r["machine_busy_pct_median"], r["other_work_cpu_pct_median"]]
                       for r in doc["lockstep"]]))
     out.append("\nPeers (their published figures): " + "; ".join(
         f"{p['framework']} {p['vehicles']} vehicle(s) {p['speed_factor']}x" for p in PEERS) + ".\n")
@@ -542,7 +550,7 @@ def markdown(doc):
                        (r["period_error_ms"] or {}).get("max"), r["periods_recorded"]] for r in doc["realtime"]]))
     out.append("\n## Discovery (launch until sim_world matched every agent and state reader)\n")
     out.append(table(["N", "agents/proc", "processes", "launches", "median s", "min s", "max s",
-                      "after sim participant up (median s)", "start timeouts"],
+                      "after sim_world's first log line (median s)", "start timeouts"],
                      [[d["vehicles"], d["agents_per_process"], d["processes"], d["launches"], d["median_s"], d["min_s"],
                        d["max_s"], d["after_sim_participant_up_median_s"], d["start_timeouts"]] for d in doc["discovery"]]))
     if doc.get("ablation"):

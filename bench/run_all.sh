@@ -124,12 +124,14 @@ sample_procs() {
       [ -r "/proc/$p/stat" ] || continue
       local stat rss=0 threads=0 line
       stat=$(cat "/proc/$p/stat" 2>/dev/null) || continue
+      local status
+      status=$(cat "/proc/$p/status" 2>/dev/null) || continue  # the process may just have ended
       while read -r line; do
         case "$line" in
           VmRSS:*) rss=${line//[!0-9]/};;
           Threads:*) threads=${line//[!0-9]/};;
         esac
-      done < "/proc/$p/status" 2>/dev/null
+      done <<< "$status"
       # comm is field 2 in parentheses; utime/stime are fields 14/15.
       local rest="${stat#*) }"
       local f=($rest)

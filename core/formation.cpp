@@ -62,6 +62,13 @@ std::vector<std::string> validate_formation(const Formation& f, const std::vecto
   else if (!members.count(f.leader)) say("formation leader " + std::to_string(f.leader) + " is not a member");
   if (!(std::isfinite(f.gains.k) && f.gains.k > 0)) say("formation gain k must be a positive number");
   if (!(std::isfinite(f.gains.b) && f.gains.b > 0)) say("formation gain b must be a positive number");
+  // K b bounds every pair force (eq. 17); the law sums them, so a product that
+  // overflows (found by fuzz/fuzz_samples: k = 7e228, b = 6e247) made the
+  // commands NaN. 1e6 m is five orders of magnitude above Table I's 4.2 m.
+  constexpr double kMaxPairForce = 1e6;
+  if (std::isfinite(f.gains.k) && std::isfinite(f.gains.b) && f.gains.k > 0 && f.gains.b > 0 &&
+      !(f.gains.k * f.gains.b <= kMaxPairForce))
+    say("formation gains k * b (the largest pair force, eq. 17) must be <= 1e6 m");
   if (!(std::isfinite(f.collision_avoidance_distance) && f.collision_avoidance_distance >= 0))
     say("collision_avoidance_distance must be a finite number >= 0");
   std::map<std::pair<VehicleId, VehicleId>, double> pairs;

@@ -410,7 +410,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
       dist.gust_time_constant = get_positive(d, "gust_time_constant_s", "disturbances", dist.gust_time_constant);
       dist.position_noise_stddev = get_non_negative(d, "position_noise_m", "disturbances", 0.0);
       dist.velocity_noise_stddev = get_non_negative(d, "velocity_noise_mps", "disturbances", 0.0);
-      dist.seed = static_cast<std::uint64_t>(get_non_negative(d, "seed", "disturbances", 1.0));
+      // A whole number a double holds exactly: casting 1e30 to uint64 was
+      // undefined behaviour and 1.5 silently became 1 (found by fuzz/fuzz_scenario).
+      const double seed = get_non_negative(d, "seed", "disturbances", 1.0);
+      if (seed != std::floor(seed) || seed > 9007199254740992.0)
+        fail("disturbances.seed", "must be a whole number from 0 to 2^53");
+      dist.seed = static_cast<std::uint64_t>(seed);
     }
     if (const YAML::Node t = root["timeline"]) {
       if (!t.IsSequence()) fail("timeline", "expected a list of {at: seconds, <change>: ...}");

@@ -70,6 +70,13 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <!-- A sample sent while the reader's side of a new match is not set up
+           yet is only repaired at the next periodic heartbeat: with Fast DDS'
+           default 3 s a restarted agent got its mission 4.6 s late (measured).
+           Heartbeats are only sent while a reader has not acknowledged. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="swarm_mission_reader">
@@ -90,6 +97,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>  <!-- as swarm_mission_writer: a failsafe event reaches a new recorder at once -->
+        <heartbeatPeriod><sec>0</sec><nanosec>200000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="swarm_event_reader">

@@ -84,6 +84,16 @@ void SimWorldNode::on_command(const msg::ControlCommand& c) {
     auto it = commands_.find(c.vehicle_id());
     if (it == commands_.end()) return;  // not one of ours
     CommandSlot& slot = it->second;
+    // A NaN or infinite input would make the vehicle's state non-finite for
+    // good (and every neighbour's command with it): refuse it like a lost
+    // sample, so a broken or hostile agent ends in failsafe, not in NaN.
+    if (!(std::isfinite(c.thrust()) && std::isfinite(c.tau_theta()) && std::isfinite(c.tau_phi()) &&
+          std::isfinite(c.tau_psi()))) {
+      if (slot.rejected++ == 0)
+        spdlog::warn("vehicle {}: refusing a command with a non-finite input (further ones are counted in the stats)",
+                     c.vehicle_id());
+      return;
+    }
     // Newest answer wins; a late duplicate of an older tick is ignored.
     if (slot.has_command && c.state_tick() < slot.latest.state_tick()) return;
     slot.latest = c;
@@ -336,6 +346,12 @@ void SimWorldNode::write_stats(double wall) const {
   bool first = true;
   for (const auto& [id, slot] : commands_) {
     out << (first ? "" : ", ") << "\"" << id << "\": " << slot.received;
+    first = false;
+  }
+  out << "},\n  \"commands_refused\": {";
+  first = true;
+  for (const auto& [id, slot] : commands_) {
+    out << (first ? "" : ", ") << "\"" << id << "\": " << slot.rejected;
     first = false;
   }
   out << "}\n}\n";

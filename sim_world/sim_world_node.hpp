@@ -51,6 +51,7 @@ class SimWorldNode {
     std::uint64_t applied_sequence = 0;   // realtime: last sequence applied to the world
     bool applied_any = false;
     std::uint64_t received = 0;
+    std::uint64_t rejected = 0;           // refused: a non-finite input
     bool lost = false;                    // lockstep: declared lost after answer_timeout_s
   };
 

@@ -25,3 +25,24 @@ function(swarm_process_test name)
 endfunction()
 swarm_process_test(test_swarm_processes SOURCES test_swarm_processes.cpp DEPS swarm::inprocess_run swarm::scenario)
 swarm_process_test(test_mission SOURCES test_mission.cpp DEPS swarm::inprocess_run swarm::scenario swarm::dds)
+
+# --- robustness (kill / restart, faults, hostile samples, fuzzing) ---
+swarm_functional_test(test_hostile_samples SOURCES test_hostile_samples.cpp DEPS swarm::dds swarm::msgs)
+swarm_process_test(test_robustness SOURCES test_robustness.cpp DEPS swarm::inprocess_run swarm::scenario)
+# Fuzzing (label fuzz): fuzz/ is its own CMake project built with clang
+# (-fsanitize=fuzzer,address,undefined), configured into build/fuzz by the
+# first test; each target then runs 20 s on its checked-in seed corpus
+# (fuzz/corpus/) and fails on any finding. Run longer: fuzz/run_fuzzer.sh.
+find_program(SWARM_FUZZ_CXX NAMES clang++-14 clang++)
+if(SWARM_FUZZ_CXX)
+  set(SWARM_FUZZ_BUILD ${PROJECT_BINARY_DIR}/fuzz)
+  add_test(NAME fuzz_build COMMAND bash -c
+    "'${CMAKE_COMMAND}' -S '${PROJECT_SOURCE_DIR}/fuzz' -B '${SWARM_FUZZ_BUILD}' -DCMAKE_CXX_COMPILER='${SWARM_FUZZ_CXX}' > /dev/null && '${CMAKE_COMMAND}' --build '${SWARM_FUZZ_BUILD}' -j2")
+  set_tests_properties(fuzz_build PROPERTIES LABELS fuzz FIXTURES_SETUP swarm_fuzz_targets TIMEOUT 900)
+  foreach(target fuzz_scenario fuzz_samples)
+    add_test(NAME ${target} COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${SWARM_FUZZ_BUILD} ${target} 20)
+    set_tests_properties(${target} PROPERTIES LABELS fuzz FIXTURES_REQUIRED swarm_fuzz_targets TIMEOUT 120)
+  endforeach()
+else()
+  message(STATUS "clang++ not found: fuzz tests (label fuzz) skipped; deploy/setup.sh installs clang-14")
+endif()
