@@ -113,25 +113,44 @@ def parse_agent_logs(run_dir):
 
 
 def parse_status(run_dir, duration):
-    """status.csv: loop period error, late periods, state age (only cycles that commanded)."""
+    """status.csv: loop period error, late periods, state age and overruns while the simulator ran.
+
+    Cycles an agent runs after the simulator stopped (its watchdog keeps
+    cycling on the last state, counting an overrun per period until the agent
+    is stopped) all carry the last state's sim time: per agent, only rows
+    before the last sim time and the first row at it count."""
     path = os.path.join(run_dir, "status.csv")
     if not os.path.exists(path):
         return None
     period = 1.0 / RATE_HZ
-    errors, ages, last_overruns = [], [], {}
-    rows = late = 0
+    rows_by_id = defaultdict(list)
+    rows = 0
     with open(path) as f:
         for row in csv.DictReader(f):
             rows += 1
             try:
-                if row["failsafe_hold"] == "1":
-                    continue
-                p = float(row["loop_period"] or 0)
-                if row["state_age"]:
-                    ages.append(float(row["state_age"]))
-                last_overruns[row["id"]] = int(row["overruns"] or 0)
+                rows_by_id[row["id"]].append((float(row["t"] or 0), row["failsafe_hold"] == "1",
+                                              float(row["loop_period"] or 0),
+                                              float(row["state_age"]) if row["state_age"] else None,
+                                              int(row["overruns"] or 0)))
             except (KeyError, ValueError):
                 continue
+    errors, ages, overruns, tail_rows = [], [], {}, 0
+    late = 0
+    for agent_rows in rows_by_id.values():
+        t_last = max(r[0] for r in agent_rows)
+        seen_last = False
+        for t, hold, p, age, ovr in agent_rows:  # arrival order; counters only grow
+            if t >= t_last:
+                if seen_last:
+                    tail_rows += 1
+                    continue
+                seen_last = True
+                overruns[id(agent_rows)] = ovr
+            if hold:
+                continue
+            if age is not None:
+                ages.append(age)
             if p <= 0:
                 continue  # an agent's first cycle has no period
             errors.append(abs(p - period))
@@ -139,14 +158,15 @@ def parse_status(run_dir, duration):
                 late += 1
     return {
         "status_rows": rows,
+        "rows_after_simulation": tail_rows,
         "periods": len(errors),
-        "period_error_ms": {"p50": rnd(1e3 * (pct(errors, 0.5) or 0), 4) if errors else None,
+        "period_error_ms": {"p50": rnd(1e3 * pct(errors, 0.5), 4) if errors else None,
                             "p99": rnd(1e3 * pct(errors, 0.99), 4) if errors else None,
                             "max": rnd(1e3 * max(errors), 4) if errors else None},
         "late_periods": late,  # recorded periods longer than 1.5 x nominal
         "state_age_ms": {"p50": rnd(1e3 * pct(ages, 0.5), 3) if ages else None,
                          "p99": rnd(1e3 * pct(ages, 0.99), 3) if ages else None},
-        "overruns_recorded": sum(last_overruns.values()),
+        "overruns_while_simulating": sum(overruns.values()),
     }
 
 
@@ -317,14 +337,15 @@ def realtime_run(r):
     # Agents keep cycling on the last state for input_timeout after the
     # simulator stops, so more periods than N x T x rate may be recorded.
     expected = max(n * sim_time * RATE_HZ, (st.get("periods") or 0))
-    overruns = r.get("agent_overruns", 0)
+    # The agents' own counters (their logs) include cycles after the simulator
+    # stopped; the recorded counters at the last simulated tick do not.
+    overruns = st.get("overruns_while_simulating", r.get("agent_overruns", 0)) if st else r.get("agent_overruns", 0)
     late_periods = st.get("late_periods", 0) or 0
     periods = st.get("periods", 0) or 0
-    recorded_share = periods / expected if expected else None
-    # Late cycles: deadlines missed by more than a period (the agents' overrun
-    # counters, every cycle) plus recorded periods > 1.5 x nominal, scaled to
-    # every cycle when the recorder kept only part of them.
-    late_est = overruns + (late_periods / recorded_share if recorded_share else 0)
+    # Late cycles (the issue's definition): the agents' overruns (a missed
+    # deadline, or with --sync state a watchdog cycle because no state came for
+    # 1.5 periods) over all cycles; the simulator's late ticks separately; and,
+    # as a stricter view, recorded loop periods longer than 1.5 x nominal.
     procs = r.get("processes") or {}
     return {
         "label": r["label"], "vehicles": n, "agents_per_process": r["agents_per_process"],
@@ -332,8 +353,10 @@ def realtime_run(r):
         "completed": r.get("completed"), "sim_time_s": sim_time, "speed_factor": rnd(s.get("speed_factor"), 4),
         "sim_late_ticks": s.get("late_ticks"), "sim_late_ticks_pct": rnd(100.0 * (s.get("late_ticks") or 0) / ticks, 3),
         "agent_cycles_expected": int(expected), "agent_overruns": overruns,
+        "agent_overruns_incl_shutdown": r.get("agent_overruns"),
         "late_periods_recorded": late_periods, "periods_recorded": periods,
-        "late_cycles_pct": rnd(100.0 * late_est / expected, 3) if expected else None,
+        "late_cycles_pct": rnd(100.0 * overruns / expected, 3) if expected else None,
+        "late_periods_pct": rnd(100.0 * late_periods / periods, 3) if periods else None,
         "period_error_ms": st.get("period_error_ms"), "state_age_ms": st.get("state_age_ms"),
         "latency_ms": s.get("latency_ms"), "commands_received": sum((s.get("commands_received") or {}).values()),
         "collisions": s.get("collisions"), "recorder_crashed": r.get("recorder_crashed"),
@@ -364,7 +387,7 @@ def realtime_section(runs):
                "runs": len(rs), "completed_runs": sum(1 for r in rs if r["completed"]),
                "status_every": rs[0]["status_every"], "labels": [r["label"] for r in rs]}
         for key in ("speed_factor", "sim_late_ticks", "sim_late_ticks_pct", "agent_cycles_expected", "agent_overruns",
-                    "late_periods_recorded", "periods_recorded", "late_cycles_pct", "commands_received",
+                    "late_periods_recorded", "periods_recorded", "late_cycles_pct", "late_periods_pct", "commands_received",
                     "discovery_s", "machine_busy_pct", "other_work_cpu_pct"):
             row[key] = rnd(median_of(rs, [key]), 4)
         row["late_cycles_pct_runs"] = [r["late_cycles_pct"] for r in rs]
@@ -465,7 +488,8 @@ def targets(lockstep, realtime, latency_rows):
         met = held and v < 1.0 and (r["sim_late_ticks_pct"] or 0) < 1.0
         out.append({"target": "100 vehicles held in real time, < 1 % late cycles on 2 cores", "value": v, "unit": "%",
                     "config": f"{r['agents_per_process']} agents per process", "met": met,
-                    "gap": None if met else f"late cycles {v:.2f} % (sim late ticks {r['sim_late_ticks_pct']} %), held in real time: {held}"})
+                    "gap": (f"(sim late ticks {r['sim_late_ticks_pct']} %, periods > 15 ms {r['late_periods_pct']} %)" if met else
+                            f"late cycles {v:.2f} % (sim late ticks {r['sim_late_ticks_pct']} %), held in real time: {held}")})
     r10 = next((r for r in latency_rows if r["vehicles"] == 10), None)
     if r10 and r10.get("latency_ms"):
         v = r10["latency_ms"]["p99"]
@@ -527,6 +551,7 @@ def markdown(doc):
         rows.append([r["vehicles"], r["agents_per_process"], r["agent_processes"], r["speed_factor"],
                      f"{r['completed_runs']}/{r['runs']}", r["late_cycles_pct"],
                      " ".join(fmt(x) for x in r["late_cycles_pct_runs"]), r["agent_overruns"], r["sim_late_ticks"],
+                     r["late_periods_pct"],
                      sim.get("cpu_pct_median"), f"{fmt(ag.get('cpu_pct_median'), 1)} / {fmt(ag.get('cpu_pct_max'), 1)}",
                      gs.get("cpu_pct_median"), p.get("all_cpu_pct_sum"),
                      f"{fmt(sim.get('rss_mb_max'), 0)} / {fmt(ag.get('rss_mb_median'), 0)} / {fmt(gs.get('rss_mb_max'), 0)}",
@@ -534,10 +559,11 @@ def markdown(doc):
                      r["machine_busy_pct"], r["other_work_cpu_pct"]])
     out.append(table(["N", "agents/proc", "agent procs", "speed", "completed", "late cycles % (median)", "runs",
                       "overruns",
-                      "sim late ticks", "CPU % sim", "CPU % agent (median/max)", "CPU % recorder", "CPU % total",
+                      "sim late ticks", "periods > 15 ms %", "CPU % sim", "CPU % agent (median/max)", "CPU % recorder", "CPU % total",
                       "RSS MB sim/agent/rec", "threads sim/agent/rec", "machine busy %", "other work CPU %"], rows))
-    out.append("\nCPU % is of one core (200 % = the whole machine). Late cycles % = (deadlines missed by more than a "
-               "period + recorded periods > 15 ms) / expected cycles. Machine busy % is the whole machine over the run "
+    out.append("\nCPU % is of one core (200 % = the whole machine). Late cycles % = agents' overruns (missed "
+               "deadlines; with --sync state, watchdog cycles after 1.5 periods without a state) while the simulator ran, "
+               "over all cycles; periods > 15 ms % = recorded loop periods longer than 1.5 x nominal. Machine busy % is the whole machine over the run "
                "(/proc/stat); other work = machine busy minus this swarm's processes.\n")
     out.append("## Latency (realtime)\n")
     out.append(table(["N", "agents/proc", "sense-to-actuate p50 ms", "p99 ms", "p99 per run", "max ms", "commands",

@@ -102,9 +102,9 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     // A participant that joins a running swarm (a restarted agent, ground
     // station or simulator) often misses the one DATA(p) its peers send back
     // on first hearing it, and then only learns of each peer at that peer's
-    // next periodic announcement: Fast DDS' default period of 3 s gave 0.02 -
-    // 4.4 s from start to the first sample (measured against a running
-    // paper_delta swarm, 12 joins). At 0.5 s every join took <= 0.47 s.
+    // next periodic announcement: with Fast DDS' default period of 3 s a new
+    // participant took 0.02 - 4.4 s to discover a running paper_delta
+    // sim_world (12 joins); at 0.5 s every join took <= 0.47 s.
     // Cost: N participants send N x (120 + N) SPDP datagrams per period on
     // 127.0.0.1; 30 idle agent processes used ~0.09 core more than at 3 s.
     builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 500000000);

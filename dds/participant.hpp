@@ -5,6 +5,7 @@
 // node class owns one Participant; the Participant owns and deletes every
 // entity it created (the Fast DDS hello_world pattern).
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -156,12 +157,23 @@ class Reader : public fdds::DataReaderListener {
   // Matched, and not known to have lost liveliness (a killed process).
   bool has_live_writer() const { return matched_.load() > 0 && alive_.load() != 0; }
 
+  // A sample SafePubSubType refused (malformed payload) is the default T. Fast
+  // DDS 2.9.1 does not return it from take_next_sample; should a version hand
+  // it on, it is dropped and counted here. No real sample equals the default:
+  // every message carries a revision, vehicle id, epoch or wall stamp != 0.
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
-      if (info.valid_data) on_sample_(sample_, info);
+      if (!info.valid_data) continue;
+      if (sample_ == refused_) {
+        refused_count_.fetch_add(1);
+        continue;
+      }
+      on_sample_(sample_, info);
     }
   }
+  // Malformed samples dropped (see on_data_available).
+  std::uint64_t refused() const { return refused_count_.load(); }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
     matched_.store(status.current_count);
   }
@@ -176,6 +188,8 @@ class Reader : public fdds::DataReaderListener {
   CountCallback on_liveliness_;
   fdds::DataReader* reader_ = nullptr;
   T sample_;  // reused: only the listener thread touches it
+  const T refused_{};  // what SafePubSubType leaves in sample_ for a malformed payload
+  std::atomic<std::uint64_t> refused_count_{0};
   std::atomic<int> matched_{0};
   std::atomic<int> alive_{-1};
 };

@@ -13,13 +13,13 @@
 // payload can also end in std::bad_alloc.
 //
 // SafePubSubType<P> is P with a deserialize that catches those, resets the
-// sample to its default value and returns false. Fast DDS 2.9 ignores the
-// return value and hands the sample on as valid data, which is why it is
-// reset: a default-constructed sample carries revision 0 / vehicle id 0 / tick 0
-// with epoch 0 and wall stamp 0, which every consumer already treats as
-// nothing new (mission revisions must increase, commands for vehicle 0 match
-// no slot, a state stamped at 0 is stale). Newer Fast DDS versions drop a
-// sample whose deserialize returns false.
+// sample to its default value and returns false. Fast DDS 2.9.1 then does not
+// hand the sample to take_next_sample's caller (measured:
+// tests/integration/test_hostile_samples.cpp). The reset (no half-read sample
+// escapes) and dds::Reader's drop of a sample equal to the default one are
+// defence in depth for versions or paths (loans) that would hand it on: no
+// real message equals the default (revisions, vehicle ids, epochs and wall
+// stamps are never 0).
 //
 // The type name and wire format are P's, so peers built without it interoperate.
 #include <atomic>

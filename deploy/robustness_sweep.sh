@@ -180,23 +180,23 @@ PY
 [ $? -eq 0 ] || die "aggregation failed"
 
 # Heat maps: one per metric; failed cells crossed out and labelled.
-plot_metric() {  # column title unit file palette
+plot_metric() {  # $1 column of cells.dat, $2 title, $3 unit, $4 output file, $5 palette
   gnuplot <<GP
-set terminal pngcairo size 900,620 font "sans,11"
-set output "$OUT/$5"
+set terminal pngcairo size 900,620 font "sans,11" noenhanced
+set output "$OUT/$4"
 load "$OUT/axes.gp"
 set title "$2 (" . title_suffix . ")"
 set xlabel "one-way delay (ms), states and commands"
 set ylabel "drop probability, states and commands"
 set cblabel "$3"
-set palette $6
+set palette $5
 set datafile missing "NaN"
 unset key
 set tics scale 0
 plot "$OUT/cells.dat" using 1:2:$1 with image, \
-     "" using 1:2:(column($1) == column($1) ? sprintf("%.3g", column($1)) : "n/a") with labels font "sans,11" offset 0,0.6, \
-     "" using 1:2:(column(6) > 0 ? 1 : NaN) with points pt 2 ps 7 lw 2 lc rgb "black", \
-     "" using 1:2:(column(6) > 0 ? stringcolumn(7) : "") with labels font "sans,10" offset 0,-0.9
+     "" using 1:2:(column(6) > 0 ? 1 : NaN) with points pt 2 ps 5 lw 1 lc rgb "#404040", \
+     "" using 1:2:(column($1) == column($1) ? sprintf("%.3g", column($1)) : "n/a") with labels font "sans,12" offset 0,1.6, \
+     "" using 1:2:(column(6) > 0 ? "FAILED: " . stringcolumn(7) : "") with labels font "sans,10" offset 0,-1.6
 GP
 }
 plot_metric 3 "Settle time, max pair error < 0.05 m" "s" sweep_settle_time.png "defined (0 '#1a9850', 0.5 '#fee08b', 1 '#d73027')"

@@ -24,9 +24,11 @@ esac
 
 WORK="$BUILD/corpus-$TARGET"
 mkdir -p "$WORK" "$BUILD/artifacts"
-# -timeout: one input taking longer than 10 s is a finding (a hang).
+# -timeout: one input taking longer than 60 s is a finding (a hang). Not less:
+#  grid_100.yaml takes ~1.2 s under ASan (validate_formation's triangle check is
+#  quadratic in the edges) and 11 s was seen on a loaded machine.
 # -rss_limit_mb: a run growing past 2 GiB is a finding (unbounded allocation).
 # -max_len: scenario files of the corpus are < 16 KiB; samples are bounded by
 #  the IDL (a Formation of 8192 edges is ~200 KiB), but 64 KiB reaches every branch.
-exec "$BUILD/$TARGET" -max_total_time="$SECONDS_" -rss_limit_mb=2048 -timeout=10 -max_len=65536 \
+exec "$BUILD/$TARGET" -max_total_time="$SECONDS_" -rss_limit_mb=2048 -timeout=60 -max_len=65536 \
   -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$TARGET-" "$@" "$WORK" "$SEEDS"

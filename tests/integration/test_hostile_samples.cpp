@@ -21,6 +21,7 @@
 #include "dds/mission_channel.hpp"
 #include "dds/participant.hpp"
 #include "dds/safe_type.hpp"
+#include "dds/translators.hpp"
 #include "swarm_msgs/swarmPubSubTypes.h"
 #include "swarm_msgs/topics.hpp"
 
@@ -90,6 +91,32 @@ TEST(SafePubSubType, GeneratedDeserializerThrowsWhereTheSafeOneRefuses) {
   EXPECT_TRUE(g.active());
 }
 
+// Found by fuzz/fuzz_samples: finite gains whose product overflows passed
+// validation and turned every agent's command into NaN.
+TEST(CheckSample, FormationWhosePairForceOverflowsIsRefused) {
+  msg::Formation f;
+  f.revision(2);
+  f.member_ids({1, 2, 3});
+  f.leader_id(1);
+  std::vector<msg::FormationEdge> edges(1);
+  edges[0].id_i(1);
+  edges[0].id_j(2);
+  edges[0].distance(2.0);
+  f.edges(edges);
+  f.collision_avoidance_distance(1.0);
+  f.gain_k(6.989e228);
+  f.gain_b(6.08e247);
+  const auto problems = check_sample(f, {1, 2, 3});
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems.front().find("k * b"), std::string::npos) << problems.front();
+  f.gain_k(1.4);
+  f.gain_b(3.0);
+  EXPECT_TRUE(check_sample(f, {1, 2, 3}).empty());
+  f.gain_k(1e3);
+  f.gain_b(1e3);  // k b = 1e6 m: the bound itself is allowed
+  EXPECT_TRUE(check_sample(f, {1, 2, 3}).empty());
+}
+
 // Writes arbitrary bytes as samples of a topic: the type name is the real one,
 // the serializer copies the payload verbatim.
 struct RawSample {
@@ -118,6 +145,11 @@ class RawType : public eprosima::fastdds::dds::TopicDataType {
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
 };
 
+bool eventually_equal(const std::atomic<int>& value, int wanted) {
+  for (int i = 0; i < 200 && value.load() != wanted; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return value.load() == wanted;
+}
+
 TEST(HostileSamples, MissionListenerSurvivesMalformedGoalsAndTakesTheNextValidOne) {
   ParticipantOptions options;
   options.domain_id = kDomain;
@@ -127,6 +159,10 @@ TEST(HostileSamples, MissionListenerSurvivesMalformedGoalsAndTakesTheNextValidOn
   std::atomic<int> changes{0};
   auto listener = std::make_unique<MissionListener>(victim, std::vector<VehicleId>{1, 2, 3}, WorldLimits{},
                                                     [&changes] { ++changes; });
+  // A plain reader of the topic next to it: it must see the valid goal only.
+  std::atomic<int> delivered{0};
+  Reader<msg::Goal, msg::GoalPubSubType> reader(victim, msg::kTopicGoal, msg::kQosMissionReader,
+                                                [&delivered](const msg::Goal&, const fdds::SampleInfo&) { ++delivered; });
 
   options.name = "attacker";
   Participant attacker(options);
@@ -161,6 +197,10 @@ TEST(HostileSamples, MissionListenerSurvivesMalformedGoalsAndTakesTheNextValidOn
   EXPECT_EQ(m.goal->x(), 1.5);
   EXPECT_EQ(m.goal->y(), -2.0);
   EXPECT_EQ(changes.load(), 1) << "only the valid goal changed the mission";
+  EXPECT_TRUE(eventually_equal(delivered, 1)) << "the reader delivered " << delivered.load() << " samples";
+  // Fast DDS 2.9.1 itself skips a sample whose deserialize returned false;
+  // dds::Reader's own check (refused()) catches it where a version does not.
+  EXPECT_LE(reader.refused(), 2u);
   attacker.delete_writer(writer);
 }
 

@@ -35,6 +35,22 @@ TEST(Disturbances, WindScenarioParsesEveryField) {
   EXPECT_TRUE(d.any());
 }
 
+// Found by fuzz/fuzz_scenario: 1e30 was an undefined double -> uint64 cast, 1.5 became 1.
+TEST(Disturbances, SeedMustBeAWholeNumberADoubleHoldsExactly) {
+  const std::string base = "vehicles: [{id: 1, position: [0, 0]}]\nformation: {distances: [[0]]}\n";
+  for (const char* bad : {"1.5", "1e30", "18446744073709551616", "-1"}) {
+    try {
+      parse_scenario(base + "disturbances: {seed: " + bad + "}\n");
+      ADD_FAILURE() << "seed " << bad << " accepted";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find("disturbances.seed"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(parse_scenario(base + "disturbances: {seed: 9007199254740992}\n").world.disturbances.seed,
+            9007199254740992ull);
+  EXPECT_EQ(parse_scenario(base + "disturbances: {seed: 0}\n").world.disturbances.seed, 0u);
+}
+
 TEST(Disturbances, SameSeedSameTrajectoryOtherSeedAnother) {
   const Scenario s = wind_scenario();
   const RunResult a = fly(s, 10.0);
