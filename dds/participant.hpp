@@ -163,7 +163,16 @@ class Reader : public fdds::DataReaderListener {
   // every message carries a revision, vehicle id, epoch or wall stamp != 0.
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+    for (;;) {
+      // A malformed or torn sample (e.g. a data-sharing buffer reused under
+      // us) makes fastcdr throw out of take: count it as refused and go on,
+      // rather than let the exception end the process on a DDS thread.
+      try {
+        if (reader->take_next_sample(&sample_, &info) != ReturnCode::RETCODE_OK) break;
+      } catch (const std::exception&) {
+        refused_count_.fetch_add(1);
+        break;  // the next on_data_available takes up what is left
+      }
       if (!info.valid_data) continue;
       if (sample_ == refused_) {
         refused_count_.fetch_add(1);
