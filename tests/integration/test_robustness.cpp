@@ -189,8 +189,11 @@ TEST(Robustness, RealtimeWith50msDelayAnd20PercentLossConvergesWithoutCollision)
   EXPECT_LT(stats["latency_ms"]["p50"].get<double>(), 150.0);
   const double wall = stats["wall_time_s"].get<double>();
   for (const auto& [id, count] : stats["commands_received"].items()) {
-    // 100 Hz agents, 20 % dropped.
-    EXPECT_NEAR(count.get<double>() / (100.0 * wall), 0.8, 0.08) << "vehicle " << id;
+    // Agents cycle as states arrive (--sync state): ~80 % of the 100 Hz states
+    // arrive, the watchdog fills some gaps, then 20 % of the commands are
+    // dropped: about 0.8 x (0.8..1.0) of 100 Hz.
+    EXPECT_GT(count.get<double>() / (100.0 * wall), 0.55) << "vehicle " << id;
+    EXPECT_LT(count.get<double>() / (100.0 * wall), 0.85) << "vehicle " << id;
   }
   std::printf("[ measured ] settled at t=%.2f s (settle time 0.05 m: %.2f s), final max pair error %.4f m, goal error "
               "%.4f m, min separation %.3f m, failsafe events %d; latency p50 %.1f ms p99 %.1f ms; states missed %.1f %%\n",
