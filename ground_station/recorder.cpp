@@ -1,6 +1,11 @@
 #include "ground_station/recorder.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -18,14 +23,53 @@ std::string num(double v, int precision = 6) {
 
 std::string csv(double v) { return std::isfinite(v) ? num(v, 9) : ""; }
 
-std::ofstream open_csv(const std::string& path, const std::string& header) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path);
-  f << header << '\n';
-  return f;
-}
+CsvFile open_csv(const std::string& path, const std::string& header) { return CsvFile(path, header); }
 
 }  // namespace
+
+CsvFile::CsvFile(const std::string& path, const std::string& header) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  buffer_ << header << '\n';
+  flush();
+}
+
+CsvFile::~CsvFile() {
+  if (fd_ < 0) return;
+  try {
+    flush();
+  } catch (const std::exception&) {
+  }
+  ::close(fd_);
+}
+
+CsvFile::CsvFile(CsvFile&& o) noexcept : fd_(o.fd_), path_(std::move(o.path_)), buffer_(std::move(o.buffer_)) { o.fd_ = -1; }
+
+CsvFile& CsvFile::operator=(CsvFile&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = o.fd_;
+    path_ = std::move(o.path_);
+    buffer_ = std::move(o.buffer_);
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+void CsvFile::flush() {
+  if (fd_ < 0) return;
+  const std::string text = buffer_.str();
+  buffer_.str(std::string());
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+}
 
 RunRecorder::RunRecorder(const std::string& directory, const std::vector<VehicleId>& vehicles,
                          const Formation& formation, double flush_interval_s)

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +44,30 @@ struct RunSummary {
   std::string end_reason;
 };
 
+// A CSV file written in whole lines only: text collects in memory and reaches
+// the file in one write(2) per flush, so a process killed at any moment leaves
+// complete lines up to its last flush (an ofstream spills its buffer at any
+// byte and can leave a torn last line).
+class CsvFile {
+ public:
+  CsvFile() = default;
+  CsvFile(const std::string& path, const std::string& header);  // throws std::runtime_error
+  ~CsvFile();
+  CsvFile(CsvFile&& other) noexcept;
+  CsvFile& operator=(CsvFile&& other) noexcept;
+  template <typename T>
+  CsvFile& operator<<(const T& value) {
+    buffer_ << value;
+    return *this;
+  }
+  void flush();  // throws std::runtime_error if the disk refuses the data
+
+ private:
+  int fd_ = -1;
+  std::string path_;
+  std::ostringstream buffer_;
+};
+
 class RunRecorder {
  public:
   // Creates `directory` (and parents). `vehicles` fixes the errors.csv columns:
@@ -67,7 +92,7 @@ class RunRecorder {
  private:
   std::string directory_;
   std::vector<std::pair<VehicleId, VehicleId>> error_columns_;
-  std::ofstream states_, errors_, status_, events_, mission_;
+  CsvFile states_, errors_, status_, events_, mission_;
   std::chrono::steady_clock::time_point last_flush_;
   double flush_interval_s_;
 };
