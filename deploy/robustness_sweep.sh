@@ -23,6 +23,8 @@ usage: deploy/robustness_sweep.sh SCENARIO.yaml [options]
   --duration S          simulated seconds per cell (default 90; realtime: ~S wall seconds per cell)
   --seed N              fault RNG seed of every process (default 1)
   --quick               2 x 2 grid (delays 0,100; drops 0,0.3), 70 s per cell: ~5 minutes realtime
+  --reuse               keep cells of OUT that already have a summary.json (delete a cell's
+                        directory to fly it again), then tabulate the whole grid
   --out DIR             output directory (default runs/sweep-<scenario>-<date>-<time>)
   --domain N            DDS domain id (default 90)
   --build-dir DIR       where the executables are (default: build, or $SWARM_BUILD_DIR)
@@ -42,7 +44,7 @@ case "$1" in -h|--help) usage; exit 0;; esac
 SCENARIO="$1"; shift
 [ -f "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-DELAYS="0,20,50,100,200"; DROPS="0,0.1,0.3,0.5"; CLOCK=realtime; DURATION=90; SEED=1; OUT=""; DOMAIN=90
+DELAYS="0,20,50,100,200"; DROPS="0,0.1,0.3,0.5"; CLOCK=realtime; DURATION=90; SEED=1; OUT=""; DOMAIN=90; REUSE=0
 BUILD="${SWARM_BUILD_DIR:-$ROOT/build}"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -52,6 +54,7 @@ while [ $# -gt 0 ]; do
     --duration) DURATION="${2:-}"; shift 2;;
     --seed) SEED="${2:-}"; shift 2;;
     --quick) DELAYS="0,100"; DROPS="0,0.3"; DURATION=70; shift;;
+    --reuse) REUSE=1; shift;;
     --out) OUT="${2:-}"; shift 2;;
     --domain) DOMAIN="${2:-}"; shift 2;;
     --build-dir) BUILD="${2:-}"; shift 2;;
@@ -85,6 +88,10 @@ for d in "${DELAY_LIST[@]}"; do
     n=$((n + 1))
     cell="delay${d}_drop${p}"
     dir="$OUT/cells/$cell"
+    if [ "$REUSE" -eq 1 ] && [ -f "$dir/summary.json" ]; then
+      echo "robustness_sweep: [$n/$total] $cell: kept (--reuse)"
+      continue
+    fi
     rm -rf "$dir"
     spec="delay=$d,drop=$p,seed=$SEED"
     echo "robustness_sweep: [$n/$total] $spec"
@@ -134,6 +141,10 @@ for xi, d in enumerate(delays):
             row["status"] = "collision" if collisions > 0 else ("ok" if settled else "not settled")
         lat = stats.get("latency_ms", {}).get("p50")
         row["latency"] = num(lat)
+        row["failsafe"] = int(s.get("failsafe_events", 0)) if s else -1
+        # Ticks the simulator started more than one period late: the machine
+        # (not the network) stalled the run; a cell with many is suspect.
+        row["late"] = int(stats.get("late_ticks", -1))
         row["failed"] = row["status"] != "ok"
         rows.append(row)
 
@@ -141,21 +152,25 @@ def f(v, digits=3):
     return "" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.{digits}f}"
 
 with open(os.path.join(out, "sweep.csv"), "w") as c:
-    c.write("delay_ms,drop,settled,settle_time_0.05_s,final_max_error_m,goal_error_m,min_separation_m,collisions,status,latency_p50_ms\n")
+    c.write("delay_ms,drop,settled,settle_time_0.05_s,final_max_error_m,goal_error_m,min_separation_m,collisions,status,"
+            "latency_p50_ms,failsafe_events,late_ticks\n")
     for r in rows:
         c.write(f"{r['delay_ms']},{r['drop']},{str(r['settled']).lower()},{f(r['settle'], 2)},{f(r['max_error'], 4)},"
-                f"{f(r['goal_error'], 4)},{f(r['min_separation'], 3)},{r['collisions']},{r['status']},{f(r['latency'], 1)}\n")
+                f"{f(r['goal_error'], 4)},{f(r['min_separation'], 3)},{r['collisions']},{r['status']},{f(r['latency'], 1)},"
+                f"{r['failsafe']},{r['late']}\n")
 
 with open(os.path.join(out, "sweep.md"), "w") as m:
     m.write(f"# Robustness sweep: {name}, {clock} clock, {duration} s per cell\n\n")
     m.write("Same fault spec on the states (sim_world) and on every agent's commands. "
-            "settle time: last time the max pair error exceeded 0.05 m. FAILED: collision, or not settled by the end.\n\n")
-    m.write("| delay (ms) | drop | settled | settle time 0.05 (s) | final max error (m) | goal error (m) | min separation (m) | collisions | sense-to-actuate p50 (ms) | status |\n")
-    m.write("|---:|---:|:---:|---:|---:|---:|---:|---:|---:|:---|\n")
+            "settle time: last time the max pair error exceeded 0.05 m. FAILED: collision, or not settled by the end. "
+            "late ticks: simulator ticks started more than one period late (the machine, not the network, stalled the run).\n\n")
+    m.write("| delay (ms) | drop | settled | settle time 0.05 (s) | final max error (m) | goal error (m) | min separation (m) | collisions | sense-to-actuate p50 (ms) | failsafe events | late ticks | status |\n")
+    m.write("|---:|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|:---|\n")
     for r in rows:
         status = r["status"] if not r["failed"] else f"**FAILED: {r['status']}**"
         m.write(f"| {r['delay_ms']} | {r['drop']} | {'yes' if r['settled'] else 'no'} | {f(r['settle'], 2)} | {f(r['max_error'], 4)} | "
-                f"{f(r['goal_error'], 4)} | {f(r['min_separation'], 3)} | {r['collisions']} | {f(r['latency'], 1)} | {status} |\n")
+                f"{f(r['goal_error'], 4)} | {f(r['min_separation'], 3)} | {r['collisions']} | {f(r['latency'], 1)} | "
+                f"{r['failsafe']} | {r['late']} | {status} |\n")
     m.write("\nSettle time (s) by delay (columns) and drop (rows); FAILED cells marked ✗:\n\n")
     m.write("| drop \\ delay (ms) | " + " | ".join(delays) + " |\n|---|" + "---:|" * len(delays) + "\n")
     for yi, p in enumerate(drops):
@@ -180,7 +195,7 @@ PY
 [ $? -eq 0 ] || die "aggregation failed"
 
 # Heat maps: one per metric; failed cells crossed out and labelled.
-plot_metric() {  # $1 column of cells.dat, $2 title, $3 unit, $4 output file, $5 palette
+plot_metric() {  # $1 column of cells.dat, $2 title, $3 unit, $4 output file, $5 palette, $6 extra gnuplot commands
   gnuplot <<GP
 set terminal pngcairo size 900,620 font "sans,11" noenhanced
 set output "$OUT/$4"
@@ -190,6 +205,7 @@ set xlabel "one-way delay (ms), states and commands"
 set ylabel "drop probability, states and commands"
 set cblabel "$3"
 set palette $5
+${6:-}
 set datafile missing "NaN"
 unset key
 set tics scale 0
@@ -200,7 +216,8 @@ plot "$OUT/cells.dat" using 1:2:$1 with image, \
 GP
 }
 plot_metric 3 "Settle time, max pair error < 0.05 m" "s" sweep_settle_time.png "defined (0 '#1a9850', 0.5 '#fee08b', 1 '#d73027')"
-plot_metric 4 "Final max pair error" "m" sweep_final_error.png "defined (0 '#1a9850', 0.5 '#fee08b', 1 '#d73027')"
+plot_metric 4 "Final max pair error" "m (log scale)" sweep_final_error.png "defined (0 '#1a9850', 0.5 '#fee08b', 1 '#d73027')" \
+  "set logscale cb"
 plot_metric 5 "Minimum pair separation over the run" "m" sweep_min_separation.png "defined (0 '#d73027', 0.5 '#fee08b', 1 '#1a9850')"
 echo "robustness_sweep: wrote $OUT/sweep.csv, $OUT/sweep.md, $OUT/sweep_{settle_time,final_error,min_separation}.png"
 cat "$OUT/sweep.md"

@@ -353,8 +353,8 @@ TEST(Robustness, KilledGroundStationLosesNoFlushedLineAndANewOneAdoptsTheMission
   const std::size_t flushed_states = partial["state_samples"].get<std::size_t>();
   const double flushed_until = partial["end_time_s"].get<double>();
   // Every newline-terminated line is a whole row, and every row flushed is
-  // there. (Whether the file may also end in a torn, unterminated fragment
-  // written after the last flush is KilledGroundStationLeavesNoTornLine's.)
+  // there. (That the file does not end in a torn fragment written after the
+  // last flush is KilledGroundStationLeavesNoTornLine's.)
   const Csv states = read_csv(dir + "/run1/states.csv");
   ASSERT_EQ(states.header.size(), 12u);
   EXPECT_EQ(states.bad_rows, 0u) << "states.csv has lines without the header's 12 columns";
@@ -404,12 +404,13 @@ TEST(Robustness, KilledGroundStationLosesNoFlushedLineAndANewOneAdoptsTheMission
 }
 
 // The issue: "the killed one's files are complete up to its last flush". The
-// recorder writes its CSVs through std::ofstream, whose buffer (8 KiB) also
-// spills to disk whenever it fills, at any byte, so between two flushes part
-// of a line can reach the file: after SIGKILL the file ends in a torn line
-// that a CSV reader rejects. A flooding lockstep simulator (no agents: it
-// never waits) makes that near certain within 2 s. This test fails until
-// ground_station/recorder.cpp writes whole lines only (docs/robustness.md).
+// recorder used to write its CSVs through std::ofstream, whose 8 KiB buffer
+// also spills to disk whenever it fills, at any byte: after SIGKILL the file
+// ended in a torn line a CSV reader rejects (this test failed on every run:
+// e.g. states.csv ending in "50.54,2,-2.8,1.5"). ground_station/recorder.cpp
+// now buffers whole lines and writes them at flush; this is the regression
+// test. A flooding lockstep simulator (no agents: it never waits) writes
+// ~10 kHz of lines, so a torn line would be near certain within 2 s.
 TEST(Robustness, KilledGroundStationLeavesNoTornLine) {
   const std::string dir = scratch_dir("robust_gs_torn_line");
   Swarm swarm(dir, 157, scenario("paper_delta.yaml"));
