@@ -46,16 +46,10 @@ int main(int argc, char** argv) {
   name = options.ids.size() == 1 ? "agent-" + std::to_string(options.ids.front())
                                  : "agents-" + std::to_string(options.ids.front()) + "-" + std::to_string(options.ids.back());
   swarm::dds::setup_logging(name, common.log_level);
-  try {
+  return swarm::dds::run_guarded([&] {
     const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
     auto& stop = swarm::dds::install_stop_handlers();
     swarm::AgentNode node(scenario, options, swarm::dds::participant_options(common, name));
     return node.run(stop);
-  } catch (const swarm::ScenarioError& e) {
-    spdlog::error("bad scenario: {}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 1;
-  }
+  });
 }

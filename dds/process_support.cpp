@@ -1,5 +1,7 @@
 #include "dds/process_support.hpp"
 
+#include "core/scenario.hpp"
+
 #include <csignal>
 #include <sstream>
 
@@ -48,6 +50,18 @@ void setup_logging(const std::string& process_name, const std::string& level) {
   logger->set_level(spdlog::level::from_str(level));
   logger->flush_on(spdlog::level::info);
   spdlog::set_default_logger(logger);
+}
+
+int run_guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const swarm::ScenarioError& e) {
+    spdlog::error("bad scenario: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
 }
 
 std::atomic<bool>& install_stop_handlers() {

@@ -2,6 +2,7 @@
 // What every executable's main() shares: the DDS flags, logging set-up and a
 // SIGINT/SIGTERM stop flag.
 #include <atomic>
+#include <functional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -26,6 +27,11 @@ ParticipantOptions participant_options(const CommonFlags& flags, const std::stri
 
 // spdlog to stderr with the process name in every line: "[12:00:01.234] [agent-1] [info] ...".
 void setup_logging(const std::string& process_name, const std::string& level);
+
+// Runs a process body and maps what escapes it to the exit codes every
+// executable shares: ScenarioError -> "bad scenario: ..." and 2, any other
+// exception -> its message and 1.
+int run_guarded(const std::function<int()>& body);
 
 // Installs SIGINT/SIGTERM handlers that set the returned flag (async-signal-safe).
 std::atomic<bool>& install_stop_handlers();

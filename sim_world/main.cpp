@@ -38,16 +38,10 @@ int main(int argc, char** argv) {
   }
   swarm::dds::setup_logging("sim_world", common.log_level);
   options.clock = clock == "lockstep" ? swarm::ClockMode::kLockstep : swarm::ClockMode::kRealtime;
-  try {
+  return swarm::dds::run_guarded([&] {
     const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
     auto& stop = swarm::dds::install_stop_handlers();
     swarm::SimWorldNode node(scenario, options, swarm::dds::participant_options(common, "sim_world"));
     return node.run(stop);
-  } catch (const swarm::ScenarioError& e) {
-    spdlog::error("bad scenario: {}", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 1;
-  }
+  });
 }
