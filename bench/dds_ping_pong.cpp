@@ -1,6 +1,6 @@
 // dds_ping_pong: the physical limit of a lockstep tick, one state -> command
 // round trip between two processes over DDS, with the swarm's own settings:
-// dds::Participant (same transports, discovery, data sharing rules), the
+// dds::Participant (same transports and discovery), the
 // topic names, types and QoS profiles of idl/ (swarm/state as SwarmState with
 // N vehicles, the answer as ControlCommand on the command topic), and the
 // same thread pattern as the lockstep loop: the ping side writes the state

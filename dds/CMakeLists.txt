@@ -7,7 +7,6 @@ add_library(swarm_dds STATIC
   mission_channel.cpp
   shm_cleanup.cpp
   fault_injection.cpp
-  peer_check.cpp
   security.cpp)
 find_package(OpenSSL REQUIRED)  # dds/security.cpp checks the credentials before Fast DDS gets them
 add_library(swarm::dds ALIAS swarm_dds)

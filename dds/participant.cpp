@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
@@ -23,7 +23,6 @@
 namespace swarm::dds {
 namespace {
 
-using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
 using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
@@ -107,16 +106,9 @@ ReturnCode Participant::ReturnOk() { return ReturnCode::RETCODE_OK; }
 
 // The participant's listener. Records each remote writer's partitions (so a
 // reader of several partitions can tell which one a sample came from:
-// sim_world binds a command to its vehicle's partition) and hands participant
-// discovery on to the shared-memory peer check, if any.
+// sim_world binds a command to its vehicle's partition).
 class Participant::Directory : public fdds::DomainParticipantListener {
  public:
-  explicit Directory(fdds::DomainParticipantListener* forward) : forward_(forward) {}
-
-  void on_participant_discovery(fdds::DomainParticipant* participant,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    if (forward_) forward_->on_participant_discovery(participant, std::move(info));
-  }
 
   void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     const fdds::InstanceHandle_t handle(info.info.guid());
@@ -136,7 +128,6 @@ class Participant::Directory : public fdds::DomainParticipantListener {
   }
 
  private:
-  fdds::DomainParticipantListener* forward_;
   mutable std::mutex mutex_;
   std::map<fdds::InstanceHandle_t, std::vector<std::string>> partitions_;
 };
@@ -153,7 +144,7 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
 
   Transport mode = options_.transport;
   if (options_.faults.enabled() && mode == Transport::kLocal) {
-    // Shared memory would bypass the fault layer: faults imply UDP only.
+    // The fault layer wraps the UDP transport of kUdpLoopback.
     mode = Transport::kUdpLoopback;
   }
   auto udp = std::make_shared<UDPv4TransportDescriptor>();
@@ -198,22 +189,17 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     fault_stats_ = std::make_shared<FaultStats>();
     transport.user_transports.push_back(make_fault_transport(options_.faults, udp, fault_stats_));
   } else {
+    // UDP only, in every mode: no shared-memory transport and no data
+    // sharing (create_writer / create_reader). Both keep interprocess
+    // mutexes in /dev/shm, and a process killed while holding one (SIGKILL,
+    // OOM) made every peer's later write to it throw "Interprocess mutex
+    // timeout when locking ... owner died" for the rest of the run: agents'
+    // commands never reached a restarted simulator, and under load such an
+    // exception from a Fast DDS thread aborted processes. Across containers
+    // /dev/shm is often not shared while the host id is, and Fast DDS then
+    // uses the dead shared-memory path only. Over loopback UDP lockstep runs
+    // as fast as with data sharing (docs/performance.md, "Transports").
     transport.user_transports.push_back(udp);
-    // One host (kLocal): peers use shared memory (Fast DDS prefers it over UDP
-    // when both match). kLan never does: across containers /dev/shm is often
-    // not shared while the host id is, and Fast DDS then uses the dead shared
-    // memory path only (UDP between processes of one host costs nothing
-    // measurable in lockstep, docs/deployment.md).
-    if (mode == Transport::kLocal) {
-      transport.user_transports.push_back(std::make_shared<SharedMemTransportDescriptor>());
-      // The peer check looks for data-sharing segments, which a secured
-      // participant does not make (data_sharing_allowed): without the
-      // property its peers do not look for them.
-      if (options_.security_dir.empty()) {
-        shm_check_ = std::make_unique<SharedMemoryPeerCheck>();
-        qos.properties().properties().emplace_back(kSharedMemoryProperty, "1", true);
-      }
-    }
   }
 
   if (!options_.security_dir.empty()) {
@@ -225,7 +211,7 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     spdlog::debug("dds: secured as '{}' ({})", credentials.subject, credentials.encrypted ? "encrypted" : "signed");
   }
 
-  directory_ = std::make_unique<Directory>(shm_check_.get());
+  directory_ = std::make_unique<Directory>();
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(options_.domain_id), qos, directory_.get(), fdds::StatusMask::none());
   if (!participant_)
@@ -251,14 +237,6 @@ fdds::Topic* Participant::create_topic_locked(const std::string& name, const std
   if (!t) throw DdsError("cannot create topic " + name);
   topics_[name] = t;
   return t;
-}
-
-bool Participant::data_sharing_allowed() const {
-  // Data sharing (zero-copy between processes on one host) bypasses every
-  // transport, the fault layer included: only the one-host shared-memory mode keeps it.
-  // kLan: never, for the same reason as its transports (no /dev/shm assumed).
-  // Security: samples must pass the crypto plugin, which data sharing skips.
-  return options_.transport == Transport::kLocal && !options_.faults.enabled() && options_.security_dir.empty();
 }
 
 fdds::Publisher* Participant::publisher_for(const std::string& partition) {
@@ -296,7 +274,7 @@ fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::stri
   fdds::DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK)
     throw DdsError("unknown DataWriter QoS profile " + profile);
-  if (!data_sharing_allowed()) qos.data_sharing().off();
+  qos.data_sharing().off();  // why: the transport comment in the constructor
   fdds::DataWriter* w = publisher_for(partition)->create_datawriter(topic, qos, listener);
   if (!w && secured())
     throw DdsError("not permitted to publish " + topic->get_name() + (partition.empty() ? "" : " in partition " + partition) +
@@ -310,7 +288,7 @@ fdds::DataReader* Participant::create_reader(fdds::Topic* topic, const std::stri
   fdds::DataReaderQos qos;
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK)
     throw DdsError("unknown DataReader QoS profile " + profile);
-  if (!data_sharing_allowed()) qos.data_sharing().off();
+  qos.data_sharing().off();  // why: the transport comment in the constructor
   fdds::DataReader* r = subscriber_for(partition)->create_datareader(topic, qos, listener);
   if (!r && secured())
     throw DdsError("not permitted to subscribe to " + topic->get_name() + (partition.empty() ? "" : " in partition " + partition) +

@@ -29,7 +29,6 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/fault_injection.hpp"
-#include "dds/peer_check.hpp"
 #include "dds/safe_type.hpp"
 
 namespace swarm::dds {
@@ -44,12 +43,12 @@ class DdsError : public std::runtime_error {
 
 // How a participant reaches its peers.
 enum class Transport {
-  kLocal,        // one host: shared memory (+ data sharing) between local peers, UDPv4 on
-                 // 127.0.0.1 with unicast discovery as the fallback; no traffic off the host
-  kUdpLoopback,  // UDPv4 on 127.0.0.1 only: the mode fault injection uses (it needs a
-                 // socket transport); interoperates with kLocal peers over UDP
-  kLan,          // UDPv4 on all interfaces only (no shared memory, no data sharing, so
-                 // processes that share an IP but not /dev/shm still talk), multicast
+  // No mode uses shared memory or data sharing (why: Participant's constructor).
+  kLocal,        // one host: UDPv4 on 127.0.0.1 with unicast discovery; no traffic off the host
+  kUdpLoopback,  // the same wire as kLocal, named for fault injection (which forces it);
+                 // interoperates with kLocal peers
+  kLan,          // UDPv4 on all interfaces (processes that share an IP but not /dev/shm
+                 // talk like any others), multicast
                  // discovery plus any --peers, or a Discovery Server: across machines
                  // or containers
 };
@@ -126,16 +125,14 @@ class Participant {
 
  private:
   static ReturnCode ReturnOk();
-  bool data_sharing_allowed() const;
   fdds::Topic* create_topic_locked(const std::string& name, const std::string& type_name);
 
-  class Directory;  // participant listener: remote writers' partitions, shared-memory peer check
+  class Directory;  // participant listener: remote writers' partitions
   fdds::Publisher* publisher_for(const std::string& partition);
   fdds::Subscriber* subscriber_for(const std::string& partition);
 
   ParticipantOptions options_;
   std::shared_ptr<FaultStats> fault_stats_;
-  std::unique_ptr<SharedMemoryPeerCheck> shm_check_;  // only while shared memory is in use
   std::unique_ptr<Directory> directory_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
@@ -159,10 +156,10 @@ class Writer : public fdds::DataWriterListener {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  // False if the sample was not sent. Never throws: Fast DDS' shared-memory
-  // paths (data sharing, SHM transport) can throw
+  // False if the sample was not sent. Never throws: Fast DDS can throw from
+  // write() (its shared-memory paths threw
   // boost::interprocess::interprocess_exception when an interprocess lock
-  // times out (a peer killed while holding it, or stalled > 1 s); many writes
+  // timed out; no process uses them now, the guard stays); many writes
   // run on DDS listener threads (lockstep answers), where an exception ends
   // the process. The sample counts as lost, which every stream tolerates
   // (lockstep resends the tick).

@@ -73,11 +73,10 @@ cat <<YAML
 # every process a client of the discovery_server service instead.
 #
 # Host network instead of the bridge (each process sees the host's
-# interfaces; then either share IPC or keep --transport lan, the image's
-# default, which never uses shared memory): in x-swarm replace
+# interfaces; keep --transport lan, the image's
+# default; no mode uses shared memory): in x-swarm replace
 # 'networks: [swarm]' by
 #     network_mode: host
-#     ipc: host          # optional with lan; needed with SWARM_TRANSPORT=local
 x-swarm: &swarm
   image: \${QUADSWARM_IMAGE:-quadswarm:latest}
   environment:

@@ -14,7 +14,7 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
   --duration S                simulated seconds (default: the scenario's run.duration_s)
   --until-settled             end as soon as the formation settled (exit 3 if not by --duration)
   --domain N                  DDS domain id 0..232 (default: $SWARM_DOMAIN or 0)
-  --transport local|udp|lan   DDS transport (default local: shared memory + UDP on 127.0.0.1;
+  --transport local|udp|lan   DDS transport (default local: UDP on 127.0.0.1 only;
                               lan: UDP only on all interfaces, multicast discovery)
   --agents-per-process N      host N agents per agent process (default 1)
   --status-every N            agents publish their status (status.csv) every N-th cycle, 0 = never

@@ -20,9 +20,9 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <data_writer profile_name="swarm_stream_writer">
-      <!-- Depth 64: with data sharing the writer's history is the shared pool
-           readers take from, so a recorder descheduled for a moment (lockstep
-           runs thousands of ticks per second) still gets every sample. -->
+      <!-- Depth 64: a best-effort writer's history; no process uses data
+           sharing (dds/participant.cpp says why), so readers get samples from
+           their sockets and the recorder keeps up through its own handshake. -->
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>

@@ -37,7 +37,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
 void add_common_flags(CLI::App& app, CommonFlags& f) {
   app.add_option("--domain", f.domain, "DDS domain id, 0..232 (env SWARM_DOMAIN; default 0)")->check(CLI::Range(0, 232));
   app.add_option("--transport", f.transport,
-                 "local: one host, shared memory with UDP 127.0.0.1 fallback (default); udp: UDP on 127.0.0.1 only; "
+                 "local: one host, UDP on 127.0.0.1 (default); udp: the same, the mode faults use; "
                  "lan: UDP on all interfaces with multicast discovery, across machines/containers (env SWARM_TRANSPORT)")
       ->check(CLI::IsMember({"local", "udp", "lan"}));
   app.add_option("--peers", f.peers,

@@ -7,7 +7,7 @@
 set(SWARM_DEPLOY_TESTS
   "netns_three_hosts\;219\;three_hosts"
   "netns_shared_ip_private_shm\;220\;shared_ip"
-  "netns_shm_warning\;221\;shm_warning"
+  "netns_local_private_shm\;221\;local_private_shm"
   "netns_no_multicast_peers\;222\;no_multicast"
   "netns_discovery_server\;223\;discovery_server"
   "netns_link_cut\;224\;link_cut"

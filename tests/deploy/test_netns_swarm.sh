@@ -5,7 +5,7 @@
 # made. Usage: test_netns_swarm.sh BUILD_DIR SOURCE_DIR DOMAIN CASE
 #   three_hosts       sim / agents / ground station on three hosts, multicast discovery
 #   shared_ip         sim_world and agent 1 share a host (an IP) but not /dev/shm; agents 2-3 elsewhere
-#   shm_warning       two --transport local processes sharing an IP but not /dev/shm: a warning says why
+#   local_private_shm two --transport local processes sharing an IP but not /dev/shm: they talk
 #   no_multicast      multicast off on every interface, unicast discovery via --peers
 #   discovery_server  multicast off everywhere, a Fast DDS Discovery Server on its own host
 #   link_cut          realtime; an agent host's link down for 2 s mid-flight: failsafe, the others
@@ -65,30 +65,21 @@ case "$CASE" in
     spawn_agents h2 "2 3"
     expect_settled h3 "shared IP, private /dev/shm:"
     ;;
-  shm_warning)
-    # --transport local keeps shared memory: two processes on one IP with
-    # private /dev/shm cannot talk; each must say so within a few seconds.
+  local_private_shm)
+    # Two --transport local processes on one IP (sim_world, agents 1-3), each with its own /dev/shm
+    # (two containers on one network namespace without shared IPC): they
+    # must talk. Before no mode used shared memory, Fast DDS took the dead
+    # shared-memory path between them and only a warning said why.
     netns_setup "qs$DOMAIN" 1
     LOCAL=(--domain "$DOMAIN" --transport local)
-    netns_spawn h1 "$OUT/sim_world.log" "$SIM" "$SCEN" "${LOCAL[@]}" --clock lockstep --duration 5 --start-timeout 20
-    netns_spawn h1 "$OUT/agent_1.log" "$AGENT" "$SCEN" --ids 1 "${LOCAL[@]}"
-    start=$(date +%s.%N)
-    for _ in $(seq 50); do
-      grep -q "do not share /dev/shm" "$OUT/sim_world.log" && grep -q "do not share /dev/shm" "$OUT/agent_1.log" && break
-      sleep 0.2
-    done
-    waited=$(awk "BEGIN{printf \"%.1f\", $(date +%s.%N) - $start}")
-    grep -q "do not share /dev/shm" "$OUT/sim_world.log" || fail "sim_world gave no shared-memory warning within 10 s"
-    grep -q "do not share /dev/shm" "$OUT/agent_1.log" || fail "agent gave no shared-memory warning within 10 s"
-    grep -h "do not share /dev/shm" "$OUT/agent_1.log" | head -1
-    # The control: with shared /dev/shm (one IPC namespace) no warning.
-    netns_cleanup; OUT2="$OUT/shared"; mkdir -p "$OUT2"
-    netns_setup "qs$DOMAIN" 1
-    netns_spawn_shared h1 "$OUT2/sim_world.log" "$SIM" "$SCEN" "${LOCAL[@]}" --clock lockstep --duration 5 --start-timeout 20
-    netns_spawn_shared h1 "$OUT2/agent_1.log" "$AGENT" "$SCEN" --ids 1 "${LOCAL[@]}"
-    sleep 5
-    grep -q "do not share /dev/shm" "$OUT2/sim_world.log" "$OUT2/agent_1.log" && fail "warning although /dev/shm is shared"
-    echo "PASS: both processes warned within ${waited} s; no warning with a shared /dev/shm"
+    netns_spawn h1 "$OUT/agent_1.log" "$AGENT" "$SCEN" --ids 1-3 "${LOCAL[@]}"
+    netns_spawn h1 "$OUT/sim_world.log" "$SIM" "$SCEN" "${LOCAL[@]}" --clock lockstep --duration 5 --start-timeout 30 \
+      --stats "$OUT/sim_stats.json"
+    sim_pid=$NETNS_LAST_PID
+    wait "$sim_pid" || fail "sim_world failed: $(tail -3 "$OUT/sim_world.log")"
+    answers=$(python3 -c "import json,sys; print(min(json.load(open(sys.argv[1]))['commands_received'].values()))" "$OUT/sim_stats.json")
+    [ "$answers" -ge 500 ] || fail "the agents answered only $answers of 501 ticks: $(tail -3 "$OUT/agent_1.log")"
+    echo "PASS: --transport local with private /dev/shm on one IP: every agent answered $answers of 501 ticks"
     ;;
   discovery_server)
     DS=/usr/bin/fast-discovery-server

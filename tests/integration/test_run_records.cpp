@@ -1,6 +1,6 @@
 // What a run leaves behind (multi-process tier): summary.json and
 // sim_stats.json as files other tools read, the recorder's end conditions,
-// lockstep completeness, realtime slip and stale shared memory. Domains 160-175.
+// lockstep completeness, realtime slip and no shared memory. Domains 160-175.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -173,23 +173,24 @@ std::set<std::string> shm_files_of(const std::vector<pid_t>& pids) {
 
 // Issue 9: "six agent processes aborted ... interprocess_exception ...
 // Interprocess mutex timeout ... /dev/shm held ~300 stale segments from
-// earlier killed processes". A swarm is killed with SIGKILL, which leaves
-// its shared-memory files behind; the next swarm on the same domain removes
-// those of dead processes at start (dds/shm_cleanup) and flies to the end
-// with every process alive.
-TEST(RunRecords, StaleSharedMemoryOfKilledProcessesIsRemovedAndTheNextSwarmFlies) {
+// earlier killed processes". No process maps Fast DDS shared memory any more
+// (dds/participant.cpp: UDP only, no data sharing), so a swarm killed with
+// SIGKILL leaves no lock behind, and the next swarm on the same domain flies
+// to the end with every process alive.
+TEST(RunRecords, NoProcessMapsSharedMemorySoAKilledSwarmLeavesNoLockBehind) {
   const std::string dir = scratch_dir("stale_shm");
-  std::set<std::string> stale;
   {
     Swarm killed(dir, 167, scenario("paper_delta.yaml"));
     killed.start_sim({"--clock", "realtime", "--min-state-readers", "4", "--duration", "0"}, "killed_sim_world.log");
     for (int id : {1, 2, 3}) killed.start_agent(id, {}, "_killed");
     killed.start_recorder(dir + "/killed_run", {"--quiet"}, "killed_ground_station.log");
-    // Files younger than 10 s are never removed (a process may be creating them).
-    ASSERT_TRUE(wait_for_sim_time(dir + "/killed_run", 11.0, 90.0)) << read_text(dir + "/killed_sim_world.log");
+    ASSERT_TRUE(wait_for_sim_time(dir + "/killed_run", 3.0, 90.0)) << read_text(dir + "/killed_sim_world.log");
     std::vector<pid_t> pids{killed.sim->pid(), killed.recorder->pid()};
     for (auto& a : killed.agents) pids.push_back(a->pid());
-    stale = shm_files_of(pids);
+    const std::set<std::string> mapped = shm_files_of(pids);
+    std::string names;
+    for (const auto& f : mapped) names += " " + f;
+    EXPECT_TRUE(mapped.empty()) << mapped.size() << " Fast DDS shared-memory files mapped:" << names;
     killed.sim->signal(SIGKILL);
     killed.recorder->signal(SIGKILL);
     for (auto& a : killed.agents) a->signal(SIGKILL);
@@ -197,12 +198,6 @@ TEST(RunRecords, StaleSharedMemoryOfKilledProcessesIsRemovedAndTheNextSwarmFlies
     killed.sim->wait(5.0);
     killed.recorder->wait(5.0);
   }
-  ASSERT_FALSE(stale.empty()) << "the swarm used no shared memory: nothing to test";
-  std::size_t left_behind = 0;
-  for (const auto& f : stale) left_behind += std::filesystem::exists("/dev/shm/" + f) ? 1 : 0;
-  // (Not asserted: a process of another swarm on this host may clean them first.)
-  std::printf("[ measured ] SIGKILL left %zu of the %zu shared-memory files its processes used\n", left_behind, stale.size());
-
   Swarm swarm(dir, 167, scenario("paper_delta.yaml"));
   swarm.start_sim({"--clock", "lockstep", "--min-state-readers", "4", "--duration", "200"});
   for (int id : {1, 2, 3}) swarm.start_agent(id);
@@ -211,9 +206,6 @@ TEST(RunRecords, StaleSharedMemoryOfKilledProcessesIsRemovedAndTheNextSwarmFlies
   EXPECT_TRUE(read_json(dir + "/run/summary.json")["settled"].get<bool>());
   EXPECT_TRUE(swarm.sim->running()) << read_text(dir + "/sim_world.log");
   for (auto& a : swarm.agents) EXPECT_TRUE(a->running());
-  std::size_t left = 0;
-  for (const auto& f : stale) left += std::filesystem::exists("/dev/shm/" + f) ? 1 : 0;
-  EXPECT_EQ(left, 0u) << "of " << stale.size() << " files of the killed processes";
 }
 
 // Issue 9 item 7: out-of-bounds events were in events.csv but not counted in
