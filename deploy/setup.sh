@@ -12,7 +12,12 @@ PACKAGES=(
   gnuplot-nox python3 procps
   openssl libssl-dev
   clang-14 libclang-rt-14-dev
+  libcpp-httplib-dev                 # ground_station serve (docs/dashboard.md)
+  chromium nodejs                    # the browser tests (label browser; deploy/setup_browser.sh)
 )
+# npm: Debian's package, unless a node that brings its own npm is installed
+# (NodeSource's nodejs conflicts with Debian's npm).
+command -v npm >/dev/null 2>&1 || PACKAGES+=(npm)
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do

@@ -9,6 +9,8 @@ cd "$ROOT"
 "$ROOT/deploy/setup.sh"
 # The deploy tier (ctest -L deploy): Docker, debootstrap, the Discovery Server.
 "$ROOT/deploy/setup_deploy.sh"
+# The browser tier (ctest -L browser): puppeteer-core from npm, for Debian's chromium.
+"$ROOT/deploy/setup_browser.sh"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 fi

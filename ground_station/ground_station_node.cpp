@@ -27,7 +27,9 @@ std::string default_run_dir(const std::string& base, const std::string& scenario
   return base + "/" + scenario + "-" + stamp + "-" + std::to_string(::getpid());
 }
 
-const char* event_kind(msg::WorldEventKind k) {
+}  // namespace
+
+const char* world_event_kind(msg::WorldEventKind k) {
   switch (k) {
     case msg::EVENT_COLLISION_VEHICLES: return "collision_vehicles";
     case msg::EVENT_COLLISION_OBSTACLE: return "collision_obstacle";
@@ -40,8 +42,6 @@ const char* event_kind(msg::WorldEventKind k) {
   }
   return "unknown";
 }
-
-}  // namespace
 
 GroundStationNode::GroundStationNode(const Scenario& scenario, const dds::ParticipantOptions& dds_options)
     : scenario_(scenario) {
@@ -168,7 +168,7 @@ void GroundStationNode::handle_mission(Recording& run) {
 
 void GroundStationNode::handle_events(Recording& run) {
   for (const auto& e : run.events) {
-    run.recorder.record_event(e.sim_time(), event_kind(e.kind()), e.vehicle_id(), e.other_id(), e.distance(),
+    run.recorder.record_event(e.sim_time(), world_event_kind(e.kind()), e.vehicle_id(), e.other_id(), e.distance(),
                               dds::describe(e));
     if (e.kind() == msg::EVENT_COLLISION_VEHICLES || e.kind() == msg::EVENT_COLLISION_OBSTACLE ||
         e.kind() == msg::EVENT_GROUND_IMPACT) {

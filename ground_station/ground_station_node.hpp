@@ -21,6 +21,9 @@
 
 namespace swarm {
 
+// "collision_vehicles", "failsafe_enter", ...: the kind column of events.csv.
+const char* world_event_kind(msg::WorldEventKind kind);
+
 // ground_station record's exit code for a lockstep run whose record has holes.
 constexpr int kExitIncompleteRecord = 5;
 

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/shm_cleanup.hpp"
+#include "ground_station/dashboard_server.hpp"
 #include "ground_station/ground_station_node.hpp"
 #include "ground_station/mission_client.hpp"
 #include "process/process_support.hpp"
@@ -192,6 +193,28 @@ int run_record(const RecordCommand& record, const swarm::dds::ParticipantOptions
   return node.record(record.options, stop);
 }
 
+struct ServeCommand {
+  CLI::App* app = nullptr;
+  std::string scenario_path;  // optional: its run.settle_tolerance_m for the plot
+  swarm::ServeOptions options;
+};
+
+// CLI11 keeps references into `s`: it must outlive the parse, unmoved.
+void add_serve_command(CLI::App& app, ServeCommand& s) {
+  s.app = app.add_subcommand("serve", "serve a live dashboard of the running swarm (a page and an HTTP API, docs/dashboard.md)");
+  s.app->add_option("scenario", s.scenario_path, "scenario YAML file (optional: the settle tolerance drawn on the error plot)");
+  s.app->add_option("--port", s.options.port, "TCP port; 0 = any free one (printed)")->check(CLI::Range(0, 65535))->capture_default_str();
+  s.app->add_option("--bind", s.options.bind, "address to listen on; 0.0.0.0 = every interface (prints a warning: anyone reaching it can steer the swarm)")
+      ->capture_default_str();
+  s.app->fallthrough();
+}
+
+int run_serve(ServeCommand& serve, const swarm::dds::ParticipantOptions& dds) {
+  if (!serve.scenario_path.empty()) serve.options.settle_tolerance = swarm::load_scenario(serve.scenario_path).run.settle_tolerance;
+  auto& stop = swarm::process::install_stop_handlers();
+  return swarm::serve_dashboard(dds, serve.options, stop);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -207,13 +230,15 @@ int main(int argc, char** argv) {
   add_record_command(app, record);
   std::array<InjectionCommand, 5> injections;
   add_injection_commands(app, injections);
+  ServeCommand serve;
+  add_serve_command(app, serve);
   auto* console = app.add_subcommand("console", "interactive console with the same commands (help for each)");
   console->fallthrough();
   // An unknown command is ours to name (CLI11 would say "A subcommand is required").
   app.require_subcommand(0, 1);
   app.allow_extras();
   if (const auto exit_code = swarm::process::parse_command_line(app, argc, argv)) return *exit_code;
-  const std::string commands = "record, goal, clear-goal, obstacle, formation, leader, console";
+  const std::string commands = "record, serve, goal, clear-goal, obstacle, formation, leader, console";
   if (!app.remaining().empty()) {
     const std::string word = app.remaining().front();
     std::cerr << "ground_station: " << (app.get_subcommands().empty() ? "unknown command '" : "unexpected '") << word
@@ -233,6 +258,7 @@ int main(int argc, char** argv) {
     const auto dds = swarm::process::participant_options(common, "ground_station");
     if (record.app->parsed()) return run_record(record, dds);
     if (console->parsed()) return run_console(dds, wait_s);
+    if (serve.app->parsed()) return run_serve(serve, dds);
     for (const auto& injection : injections)
       if (injection.app->parsed()) return run_injection(injection.words(), dds, wait_s);
     return code(ExitCode::kUsage);  // not reached: one subcommand was parsed

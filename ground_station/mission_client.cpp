@@ -15,13 +15,18 @@
 
 namespace swarm {
 
-MissionClient::MissionClient(const dds::ParticipantOptions& options) {
+MissionClient::MissionClient(const dds::ParticipantOptions& options, bool read_only_if_refused) {
   participant_ = std::make_unique<dds::Participant>(options);
   // Incoming samples were validated by their publisher; the limits here are
   // only a sanity net (the real ones come from swarm/world_info).
   WorldLimits wide{-1e9, 1e9, -1e9, 1e9, -1e9, 1e9};
   listener_ = std::make_unique<dds::MissionListener>(*participant_, std::vector<VehicleId>{}, wide);
-  publisher_ = std::make_unique<dds::MissionPublisher>(*participant_);
+  try {
+    publisher_ = std::make_unique<dds::MissionPublisher>(*participant_);
+  } catch (const dds::DdsError& e) {
+    if (!read_only_if_refused) throw;
+    read_only_reason_ = std::string("read-only: ") + e.what();
+  }
   info_reader_ = std::make_unique<dds::Reader<msg::WorldInfo, msg::WorldInfoPubSubType>>(
       *participant_, msg::kTopicWorldInfo, msg::kQosMissionReader, [this](const msg::WorldInfo& i, const dds::fdds::SampleInfo&) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -64,7 +69,14 @@ bool MissionClient::connect(double wait_s) {
 
 Mission MissionClient::mission() const { return listener_->mission(); }
 
+std::optional<WorldView> MissionClient::known_world() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!have_world_) return std::nullopt;
+  return world_;
+}
+
 std::vector<std::string> MissionClient::inject(const TimelineEvent& event, double ack_timeout_s) {
+  if (!publisher_) return {read_only_reason_};
   Mission m = listener_->mission();
   WorldView world;
   std::vector<std::pair<VehicleId, Vec2>> positions;

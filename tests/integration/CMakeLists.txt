@@ -61,3 +61,5 @@ if(SWARM_BUILD_BENCH)
 else()
   target_compile_definitions(test_simulated_faults PRIVATE SWARM_NO_BENCH=1)
 endif()
+# The dashboard (ground_station serve): its HTTP API against a flying swarm, domains 100-103.
+swarm_process_test(test_dashboard SOURCES test_dashboard.cpp DEPS PkgConfig::HTTPLIB)

@@ -52,3 +52,4 @@ set_tests_properties(sanitizer_triage_own_lock_in_fast_dds_cycle_fails PROPERTIE
 add_test(NAME sanitizer_triage_fast_dds_only_passes COMMAND ${Python3_EXECUTABLE} ${SWARM_TRIAGE} ${SWARM_TSAN_DATA}/tsan_third_party.txt)
 set_tests_properties(sanitizer_triage_fast_dds_only_passes PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "triage: 0 report\\(s\\) in our code, 2 in third-party")
+swarm_unit_test(test_dashboard_model SOURCES test_dashboard_model.cpp DEPS dashboard_model nlohmann_json::nlohmann_json)

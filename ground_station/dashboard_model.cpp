@@ -1,0 +1,345 @@
+#include "ground_station/dashboard_model.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "core/vehicle_mode.hpp"
+
+namespace swarm {
+namespace {
+
+using nlohmann::json;
+
+// Millimetres are plenty on a screen, and short numbers keep a 100-vehicle
+// state near 40 kB; JSON has no NaN or infinity: null.
+// "5", "-1.25": a coordinate in an event's text.
+std::string short_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+
+json num(double v, double scale = 1e4) {
+  if (!std::isfinite(v)) return nullptr;
+  return std::round(v * scale) / scale;
+}
+
+json limits_json(const WorldLimits& l) {
+  return {{"x_min", l.x_min}, {"x_max", l.x_max}, {"y_min", l.y_min}, {"y_max", l.y_max}, {"z_min", l.z_min}, {"z_max", l.z_max}};
+}
+
+json revisions_json(const MissionRevisions& r) {
+  return {{"formation", r.formation}, {"goal", r.goal}, {"obstacles", r.obstacles}};
+}
+
+json obstacles_json(const std::vector<Obstacle>& obstacles) {
+  json out = json::array();
+  for (const auto& o : obstacles) out.push_back({{"id", o.id}, {"x", num(o.center.x())}, {"y", num(o.center.y())}, {"radius", num(o.radius)}});
+  return out;
+}
+
+// The mission without its edges (those come with their errors in "errors").
+json mission_summary(const Mission& m) {
+  json goal = nullptr;
+  if (m.goal) goal = {num(m.goal->x()), num(m.goal->y())};
+  return {{"revisions", revisions_json(m.revisions)},
+          {"goal", goal},
+          {"obstacles", obstacles_json(m.obstacles)},
+          {"formation", {{"name", m.formation.name}, {"leader", m.formation.leader}, {"members", m.formation.members},
+                         {"edges", m.formation.edges.size()}}}};
+}
+
+}  // namespace
+
+DashboardModel::DashboardModel(double settle_tolerance, std::size_t max_events)
+    : settle_tolerance_(settle_tolerance), max_events_(max_events) {}
+
+void DashboardModel::set_world(const DashboardWorld& world) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  world_ = world;
+}
+
+void DashboardModel::set_controls(bool enabled, const std::string& reason) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  controls_enabled_ = enabled;
+  controls_reason_ = reason;
+}
+
+void DashboardModel::set_mission(const Mission& mission, double wall_s) {
+  std::string text;
+  double t = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const MissionRevisions old = mission_.revisions;
+    const bool first = !have_mission_;
+    mission_ = mission;
+    have_mission_ = true;
+    if (!first && old == mission.revisions) return;
+    const auto& r = mission.revisions;
+    text = "formation '" + mission.formation.name + "' rev " + std::to_string(r.formation) + " (leader " +
+           std::to_string(mission.formation.leader) + "), goal " +
+           (mission.goal ? "(" + short_number(mission.goal->x()) + ", " + short_number(mission.goal->y()) + ")" : "none") +
+           " rev " + std::to_string(r.goal) + ", " + std::to_string(mission.obstacles.size()) + " obstacles rev " +
+           std::to_string(r.obstacles);
+    t = sim_time_;
+  }
+  add_event(t, "mission", text, wall_s);
+}
+
+void DashboardModel::on_state(double sim_time, std::uint64_t tick, bool lockstep, double real_time_factor,
+                              const std::vector<VehicleSnapshot>& vehicles, double wall_s) {
+  std::map<VehicleId, Eigen::Vector3d> positions;
+  for (const auto& v : vehicles) positions[v.id] = v.state.position;
+  std::lock_guard<std::mutex> lock(mutex_);
+  metrics_ = compute_metrics(positions, mission_.formation, mission_.goal, mission_.obstacles);
+  // A restarted simulator starts its time again: so does the history.
+  if (!history_.empty() && sim_time + 1e-9 < history_.back().t) history_.clear();
+  if (history_.empty() || sim_time >= history_.back().t + kHistoryStep_s - 1e-9) {
+    history_.push_back({sim_time, metrics_.max_error, metrics_.rms_error, metrics_.min_separation});
+    if (history_.size() > kHistoryPoints) history_.pop_front();
+  }
+  vehicles_ = vehicles;
+  sim_time_ = sim_time;
+  tick_ = tick;
+  lockstep_ = lockstep;
+  real_time_factor_ = real_time_factor;
+  state_wall_s_ = wall_s;
+  have_state_ = true;
+  ++states_seen_;
+}
+
+void DashboardModel::on_status(VehicleId id, const AgentHealth& health) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  health_[id] = health;
+}
+
+void DashboardModel::add_event(double sim_time, const std::string& kind, const std::string& text, double /*wall_s*/) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  events_.push_back({next_seq_++, sim_time, kind, text});
+  while (events_.size() > max_events_) events_.pop_front();
+}
+
+Mission DashboardModel::mission() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return mission_;
+}
+
+bool DashboardModel::has_state() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return have_state_;
+}
+
+double DashboardModel::sim_time() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sim_time_;
+}
+
+std::string DashboardModel::state_json(double wall_s) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  json vehicles = json::array();
+  for (const auto& v : vehicles_) {
+    const auto& s = v.state;
+    vehicles.push_back({{"id", v.id},
+                        {"position", {num(s.position.x()), num(s.position.y()), num(s.position.z())}},
+                        {"velocity", {num(s.velocity.x()), num(s.velocity.y()), num(s.velocity.z())}},
+                        {"yaw", num(s.euler.z())},
+                        {"mode", to_string(v.mode)}});
+  }
+  json pairs = json::array();
+  for (const auto& p : metrics_.pairs) pairs.push_back({p.id_i, p.id_j, num(p.desired), num(p.error)});
+  json health = json::array();
+  for (const auto& [id, h] : health_) {
+    health.push_back({{"id", id}, {"loop_period", num(h.loop_period, 1e6)}, {"state_age", num(h.state_age, 1e6)},
+                      {"neighbours_lost", h.neighbours_lost}, {"rejects", h.rejects}, {"overruns", h.overruns},
+                      {"failsafe_hold", h.failsafe_hold}, {"age", num(wall_s - h.received_wall_s, 1e3)}});
+  }
+  json out = {{"scenario", world_.scenario},
+              {"world_known", world_.known},
+              {"limits", limits_json(world_.limits)},
+              {"connected", have_state_ && wall_s - state_wall_s_ < 2.0},
+              {"time", have_state_ ? json(num(sim_time_, 1e6)) : json(nullptr)},
+              {"tick", tick_},
+              {"states_seen", states_seen_},
+              {"clock", have_state_ ? (lockstep_ ? "lockstep" : "realtime") : ""},
+              {"speed", num(real_time_factor_, 1e3)},
+              {"vehicles", vehicles},
+              {"errors", {{"max", num(metrics_.max_error)}, {"rms", num(metrics_.rms_error)}, {"goal", num(metrics_.goal_error)},
+                          {"min_separation", num(metrics_.min_separation)},
+                          {"min_obstacle_clearance", num(metrics_.min_obstacle_clearance)},
+                          {"complete", metrics_.complete}, {"settle_tolerance", settle_tolerance_}, {"pairs", pairs}}},
+              {"health", health},
+              {"mission", have_mission_ ? mission_summary(mission_) : json(nullptr)},
+              {"controls", {{"enabled", controls_enabled_}, {"reason", controls_reason_}}},
+              {"last_event", next_seq_ - 1}};
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string DashboardModel::events_json(std::uint64_t since) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  json events = json::array();
+  for (const auto& e : events_)
+    if (e.seq > since) events.push_back({{"seq", e.seq}, {"time", num(e.sim_time, 1e3)}, {"kind", e.kind}, {"text", e.text}});
+  return json{{"events", events}, {"last_event", next_seq_ - 1}}.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string DashboardModel::mission_json() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!have_mission_) return json{{"mission", nullptr}}.dump(-1, ' ', false, json::error_handler_t::replace);
+  json out = mission_summary(mission_);
+  json edges = json::array();
+  for (const auto& e : mission_.formation.edges) edges.push_back({e.id_i, e.id_j, num(e.distance)});
+  out["formation"]["edges"] = edges;
+  return out.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string DashboardModel::history_json() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  json t = json::array(), max = json::array(), rms = json::array(), sep = json::array();
+  for (const auto& h : history_) {
+    t.push_back(num(h.t, 1e3));
+    max.push_back(num(h.max_error));
+    rms.push_back(num(h.rms_error));
+    sep.push_back(num(h.min_separation));
+  }
+  return json{{"time", t}, {"max", max}, {"rms", rms}, {"min_separation", sep}, {"settle_tolerance", settle_tolerance_}}.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+namespace {
+
+// A JSON number as the text parse_injection reads back to the same double
+// (nlohmann prints the shortest round-trip form). Anything else is refused.
+std::string number_text(const json& body, const std::string& key) {
+  const json& v = body.at(key);
+  if (!v.is_number()) throw std::invalid_argument("\"" + key + "\" must be a number, not " + std::string(v.type_name()));
+  if (v.is_number_float() && !std::isfinite(v.get<double>())) throw std::invalid_argument("\"" + key + "\" must be finite");
+  return v.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string whole_text(const json& body, const std::string& key) {
+  const json& v = body.at(key);
+  if (!v.is_number_integer() || v.get<std::int64_t>() < 1 || v.get<std::int64_t>() >= 1000000000)
+    throw std::invalid_argument("\"" + key + "\" must be a whole number >= 1");
+  return v.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string string_text(const json& body, const std::string& key) {
+  const json& v = body.at(key);
+  if (!v.is_string()) throw std::invalid_argument("\"" + key + "\" must be a string");
+  return v.get<std::string>();
+}
+
+void only_fields(const json& body, std::initializer_list<const char*> allowed) {
+  for (const auto& [key, value] : body.items()) {
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || key == a;
+    if (!ok) {
+      std::string list;
+      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
+      throw std::invalid_argument("unknown field \"" + key + "\" (allowed: " + list + ")");
+    }
+  }
+}
+
+void required(const json& body, std::initializer_list<const char*> fields) {
+  for (const char* f : fields)
+    if (!body.contains(f)) throw std::invalid_argument(std::string("\"") + f + "\" is required");
+}
+
+// "--key value" for each present field, converted by `convert`.
+template <typename Convert>
+void flag(std::vector<std::string>& words, const json& body, const char* key, Convert convert) {
+  if (!body.contains(key)) return;
+  words.push_back(std::string("--") + key);
+  words.push_back(convert(body, key));
+}
+
+}  // namespace
+
+std::vector<std::string> injection_words(const std::string& item, const std::string& body_text, const Mission& current) {
+  json body;
+  try {
+    body = json::parse(body_text.empty() ? std::string("{}") : body_text);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
+    throw std::invalid_argument(std::string("the body is not JSON (") + e.what() + ")");
+  }
+  if (!body.is_object()) throw std::invalid_argument("the body must be a JSON object");
+  std::vector<std::string> words{item};
+  if (item == "goal") {
+    only_fields(body, {"x", "y"});
+    required(body, {"x", "y"});
+    flag(words, body, "x", number_text);
+    flag(words, body, "y", number_text);
+  } else if (item == "clear-goal") {
+    only_fields(body, {});
+  } else if (item == "obstacle") {
+    only_fields(body, {"action", "id", "x", "y", "radius"});
+    required(body, {"action"});
+    const std::string action = string_text(body, "action");
+    if (action != "add" && action != "move" && action != "remove")
+      throw std::invalid_argument("\"action\" must be \"add\", \"move\" or \"remove\"");
+    words.push_back(action);
+    if (action == "remove") {
+      only_fields(body, {"action", "id"});
+      required(body, {"id"});
+    } else {
+      required(body, {"x", "y", "radius"});
+      if (action == "move") required(body, {"id"});
+    }
+    if (body.contains("id")) {
+      flag(words, body, "id", whole_text);
+    } else {
+      unsigned next = 1;
+      for (const auto& o : current.obstacles) next = std::max(next, o.id + 1);
+      words.push_back("--id");
+      words.push_back(std::to_string(next));
+    }
+    flag(words, body, "x", number_text);
+    flag(words, body, "y", number_text);
+    flag(words, body, "radius", number_text);
+  } else if (item == "leader") {
+    only_fields(body, {"id"});
+    required(body, {"id"});
+    flag(words, body, "id", whole_text);
+  } else if (item == "formation") {
+    only_fields(body, {"shape", "spacing", "density", "distances", "members", "leader", "name"});
+    if (!body.contains("shape") && !body.contains("distances")) throw std::invalid_argument("\"shape\" or \"distances\" is required");
+    flag(words, body, "shape", string_text);
+    flag(words, body, "spacing", number_text);
+    flag(words, body, "density", string_text);
+    flag(words, body, "name", string_text);
+    flag(words, body, "leader", whole_text);
+    flag(words, body, "members", [](const json& b, const std::string& key) {
+      const json& v = b.at(key);
+      if (!v.is_array() || v.empty()) throw std::invalid_argument("\"members\" must be a non-empty array of vehicle ids");
+      std::string text;
+      for (std::size_t i = 0; i < v.size(); ++i) text += (i ? "," : "") + whole_text(json{{"members", v[i]}}, "members");
+      return text;
+    });
+    flag(words, body, "distances", [](const json& b, const std::string& key) {
+      // Rows of JSON numbers: the same text as the CLI's '[[0,2,2],...]';
+      // its shape and values are checked by parse_formation_change.
+      const json& v = b.at(key);
+      if (!v.is_array()) throw std::invalid_argument("\"distances\" must be an array of rows of numbers");
+      for (const auto& row : v) {
+        if (!row.is_array()) throw std::invalid_argument("\"distances\" must be an array of rows of numbers");
+        for (const auto& cell : row)
+          if (!cell.is_number()) throw std::invalid_argument("\"distances\" must be an array of rows of numbers");
+      }
+      return v.dump(-1, ' ', false, json::error_handler_t::replace);
+    });
+  } else {
+    throw std::invalid_argument("unknown item '" + item + "'");
+  }
+  return words;
+}
+
+std::string error_json(const std::string& message, const std::vector<std::string>& problems) {
+  return json{{"error", message}, {"problems", problems}}.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+}  // namespace swarm

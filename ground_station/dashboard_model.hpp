@@ -1,0 +1,111 @@
+#pragma once
+// What `ground_station serve` shows, DDS-free: the latest swarm state with
+// its formation metrics, a history of the error curves, each agent's health,
+// the event list and the mission, turned into the JSON of the HTTP API
+// (docs/dashboard.md), and the parsing of the API's request bodies into the
+// words of the CLI's injection commands (parse_injection), so a change from
+// the page is checked exactly as `ground_station goal ...` checks it.
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/agent_cycle.hpp"
+#include "core/formation_metrics.hpp"
+#include "core/mission.hpp"
+#include "core/world.hpp"
+
+namespace swarm {
+
+// One agent's health, from its latest status (AgentStatus, idl/swarm.idl).
+struct AgentHealth {
+  double sim_time = 0;          // s
+  double loop_period = 0;       // wall s between its cycles
+  double state_age = 0;         // wall s from state publication to use
+  std::uint32_t neighbours_lost = 0;
+  std::uint64_t rejects = 0;    // mission samples it refused
+  std::uint64_t overruns = 0;   // cycles past their deadline
+  bool failsafe_hold = false;
+  double received_wall_s = 0;   // when it arrived (the model's wall clock, s)
+};
+
+struct DashboardWorld {
+  std::string scenario;
+  WorldLimits limits;
+  bool known = false;           // swarm/world_info received
+};
+
+class DashboardModel {
+ public:
+  // settle_tolerance: m, the line drawn on the error plot (scenario run.settle_tolerance_m).
+  explicit DashboardModel(double settle_tolerance = 0.05, std::size_t max_events = 500);
+
+  // All inputs take `wall_s`, a monotonic wall clock in seconds, so that the
+  // model needs no clock of its own (and tests drive it).
+  void set_world(const DashboardWorld& world);
+  void set_controls(bool enabled, const std::string& reason);
+  // A new mission (any revision changed): logged as an event with its revisions.
+  void set_mission(const Mission& mission, double wall_s);
+  // One simulator state: metrics against the current mission, the history
+  // sampled every kHistoryStep_s of simulated time.
+  void on_state(double sim_time, std::uint64_t tick, bool lockstep, double real_time_factor,
+                const std::vector<VehicleSnapshot>& vehicles, double wall_s);
+  void on_status(VehicleId id, const AgentHealth& health);
+  void add_event(double sim_time, const std::string& kind, const std::string& text, double wall_s);
+
+  Mission mission() const;
+  bool has_state() const;
+  double sim_time() const;  // s, of the latest state (0 before any)
+  // GET /api/state, /api/events?since=N, /api/mission, /api/history.
+  std::string state_json(double wall_s) const;
+  std::string events_json(std::uint64_t since) const;
+  std::string mission_json() const;
+  std::string history_json() const;
+
+  static constexpr double kHistoryStep_s = 0.1;     // sim s between history points
+  static constexpr std::size_t kHistoryPoints = 6000;  // 600 s of simulated time
+
+ private:
+  struct Event {
+    std::uint64_t seq;
+    double sim_time;
+    std::string kind, text;
+  };
+  struct HistoryPoint {
+    double t, max_error, rms_error, min_separation;
+  };
+  mutable std::mutex mutex_;
+  double settle_tolerance_;
+  std::size_t max_events_;
+  DashboardWorld world_;
+  bool controls_enabled_ = false;
+  std::string controls_reason_ = "no swarm found yet";
+  Mission mission_;
+  bool have_mission_ = false;
+  std::vector<VehicleSnapshot> vehicles_;
+  FormationMetrics metrics_;
+  bool have_state_ = false;
+  double sim_time_ = 0, real_time_factor_ = 0, state_wall_s_ = 0;
+  std::uint64_t tick_ = 0, states_seen_ = 0;
+  bool lockstep_ = false;
+  std::deque<HistoryPoint> history_;
+  std::map<VehicleId, AgentHealth> health_;
+  std::deque<Event> events_;
+  std::uint64_t next_seq_ = 1;
+};
+
+// The body of POST /api/<item> (item: goal, clear-goal, obstacle, formation,
+// leader) as the words of the CLI command parse_injection takes, e.g.
+// {"x": 5, "y": -1} -> goal --x 5 --y -1. Strict: a JSON object, known fields
+// only, numbers as JSON numbers, whole numbers where an id is meant. For
+// "obstacle" with "action": "add" and no "id", the next free id of `current`.
+// Throws std::invalid_argument with a message (the API answers 400 with it).
+std::vector<std::string> injection_words(const std::string& item, const std::string& body, const Mission& current);
+
+// {"error": message, "problems": [...]} for a 4xx/5xx answer.
+std::string error_json(const std::string& message, const std::vector<std::string>& problems = {});
+
+}  // namespace swarm

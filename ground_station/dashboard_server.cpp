@@ -1,0 +1,243 @@
+#include "ground_station/dashboard_server.hpp"
+
+#include <chrono>
+#include <deque>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "dds/translators.hpp"
+#include "ground_station/dashboard_assets.hpp"  // generated from ground_station/web/ (CMakeLists.txt)
+#include "ground_station/dashboard_model.hpp"
+#include "ground_station/ground_station_node.hpp"
+#include "ground_station/mission_client.hpp"
+#include "swarm_msgs/topics.hpp"
+
+namespace swarm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double wall_seconds() {
+  static const auto start = Clock::now();
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The DDS side: readers beside MissionClient's on its participant. Callbacks
+// only store the newest sample; the serve loop feeds the model at 50 Hz, so
+// a 100 Hz state stream costs one metrics computation per 20 ms, not per tick.
+class DashboardFeed {
+ public:
+  DashboardFeed(MissionClient& client) {
+    auto& participant = client.participant();
+    state_reader_ = std::make_unique<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>>(
+        participant, msg::kTopicSwarmState, msg::kQosStreamReader, [this](const msg::SwarmState& s, const dds::fdds::SampleInfo&) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          latest_state_ = s;
+        });
+    status_reader_ = std::make_unique<dds::Reader<msg::AgentStatus, msg::AgentStatusPubSubType>>(
+        participant, msg::kTopicAgentStatus, msg::kQosStreamReader, [this](const msg::AgentStatus& s, const dds::fdds::SampleInfo&) {
+          AgentHealth h;
+          h.sim_time = s.sim_time();
+          h.loop_period = s.loop_period();
+          h.state_age = s.state_age();
+          h.neighbours_lost = s.neighbours_lost();
+          h.rejects = s.samples_rejected();
+          h.overruns = s.overruns();
+          h.failsafe_hold = s.failsafe_hold();
+          h.received_wall_s = wall_seconds();
+          std::lock_guard<std::mutex> lock(mutex_);
+          statuses_[s.vehicle_id()] = h;
+        });
+    event_reader_ = std::make_unique<dds::Reader<msg::WorldEvent, msg::WorldEventPubSubType>>(
+        participant, msg::kTopicWorldEvent, msg::kQosEventReader, [this](const msg::WorldEvent& e, const dds::fdds::SampleInfo&) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (events_.size() < 10000) events_.push_back(e);
+        });
+  }
+  ~DashboardFeed() {
+    state_reader_.reset();
+    status_reader_.reset();
+    event_reader_.reset();
+  }
+
+  // Moves what arrived since the last call into the model.
+  void feed(DashboardModel& model) {
+    std::optional<msg::SwarmState> state;
+    std::map<VehicleId, AgentHealth> statuses;
+    std::deque<msg::WorldEvent> events;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      state.swap(latest_state_);
+      statuses.swap(statuses_);
+      events.swap(events_);
+    }
+    const double now = wall_seconds();
+    for (const auto& e : events) model.add_event(e.sim_time(), world_event_kind(e.kind()), dds::describe(e), now);
+    for (const auto& [id, h] : statuses) model.on_status(id, h);
+    if (state)
+      model.on_state(state->sim_time(), state->tick(), state->lockstep(), state->real_time_factor(), dds::snapshots_from_msg(*state), now);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::optional<msg::SwarmState> latest_state_;
+  std::map<VehicleId, AgentHealth> statuses_;
+  std::deque<msg::WorldEvent> events_;
+  std::unique_ptr<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>> state_reader_;
+  std::unique_ptr<dds::Reader<msg::AgentStatus, msg::AgentStatusPubSubType>> status_reader_;
+  std::unique_ptr<dds::Reader<msg::WorldEvent, msg::WorldEventPubSubType>> event_reader_;
+};
+
+void reply(httplib::Response& res, int status, const std::string& body) {
+  res.status = status;
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(body, "application/json");
+}
+
+bool is_loopback(const std::string& address) { return address.rfind("127.", 0) == 0 || address == "::1" || address == "localhost"; }
+
+}  // namespace
+
+int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptions& options, const std::atomic<bool>& stop) {
+  // Read-only when the credentials grant no mission writer (the observer's).
+  MissionClient client(dds_options, true);
+  DashboardFeed feed(client);
+  DashboardModel model(options.settle_tolerance);
+  std::mutex inject_mutex;  // one change at a time: each builds on the revision before it
+
+  httplib::Server server;
+  server.set_payload_max_length(1024 * 1024);  // beyond this httplib answers 413 itself
+  server.set_keep_alive_max_count(1000);       // a polling page keeps its connection
+  for (const auto& asset : web::kAssets) {
+    const std::string body(asset.data, asset.size);
+    const std::string type = asset.content_type;
+    const std::string path = asset.path;
+    server.Get(path == "/index.html" ? "/" : path, [body, type](const httplib::Request&, httplib::Response& res) {
+      res.set_header("Cache-Control", "no-store");
+      res.set_content(body, type.c_str());
+    });
+    if (path == "/index.html")
+      server.Get(path, [body, type](const httplib::Request&, httplib::Response& res) { res.set_content(body, type.c_str()); });
+  }
+  server.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.state_json(wall_seconds())); });
+  server.Get("/api/mission", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.mission_json()); });
+  server.Get("/api/history", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.history_json()); });
+  server.Get("/api/events", [&](const httplib::Request& req, httplib::Response& res) {
+    std::uint64_t since = 0;
+    if (req.has_param("since")) {
+      const std::string text = req.get_param_value("since");
+      try {
+        std::size_t used = 0;
+        since = std::stoull(text, &used);
+        if (used != text.size() || text.empty() || text[0] == '-') throw std::invalid_argument("");
+      } catch (const std::exception&) {
+        return reply(res, 400, error_json("since must be a whole number >= 0"));
+      }
+    }
+    reply(res, 200, model.events_json(since));
+  });
+  for (const std::string item : {"goal", "clear-goal", "obstacle", "formation", "leader"}) {
+    server.Post("/api/" + item, [&, item](const httplib::Request& req, httplib::Response& res) {
+      if (req.body.size() > options.max_body_bytes)
+        return reply(res, 400, error_json("the body is larger than " + std::to_string(options.max_body_bytes) + " bytes"));
+      // A page of another site can POST text/plain without asking; JSON needs
+      // a CORS preflight, which this server never grants.
+      if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
+        return reply(res, 400, error_json("the Content-Type must be application/json"));
+      if (!client.read_only_reason().empty()) return reply(res, 403, error_json(client.read_only_reason()));
+      if (!client.known_world())
+        return reply(res, 503, error_json("no running swarm found on DDS domain " + std::to_string(dds_options.domain_id) + " yet"));
+      std::lock_guard<std::mutex> lock(inject_mutex);
+      TimelineEvent event;
+      std::vector<std::string> words;
+      try {
+        const Mission current = client.mission();
+        words = injection_words(item, req.body, current);
+        event = parse_injection(words, current);  // the CLI's parser: same messages
+      } catch (const std::invalid_argument& e) {
+        return reply(res, 400, error_json(e.what()));
+      }
+      const auto before = client.mission().revisions;
+      const auto problems = client.inject(event);
+      const double t = model.sim_time();
+      if (!problems.empty()) {
+        model.add_event(t, "rejected", describe(event) + ": " + problems.front(), wall_seconds());
+        return reply(res, 400, error_json("rejected: " + problems.front() + " (the swarm keeps its mission)", problems));
+      }
+      // Our own sample reaches our own listener: wait for it so that the
+      // answer (and the next state) already carries the new revision.
+      const auto until = Clock::now() + std::chrono::seconds(2);
+      while (client.mission().revisions == before && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      const Mission now = client.mission();
+      model.set_mission(now, wall_seconds());
+      nlohmann::json answer = {{"applied", describe(event)},
+                               {"revisions", {{"formation", now.revisions.formation}, {"goal", now.revisions.goal}, {"obstacles", now.revisions.obstacles}}}};
+      reply(res, 200, answer.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    });
+  }
+  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    const std::string message = res.status == 404 ? "no such page or API" : res.status == 413 ? "the body is too large" : "HTTP error";
+    reply(res, res.status, error_json(message));
+  });
+  server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "internal error";
+    try {
+      if (ep) std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    spdlog::error("HTTP handler: {}", what);
+    reply(res, 500, error_json(what));
+  });
+
+  int port = options.port;
+  if (port == 0) {
+    port = server.bind_to_any_port(options.bind);
+    if (port < 0) port = -1;
+  } else if (!server.bind_to_port(options.bind, port)) {
+    port = -1;
+  }
+  if (port < 0) {
+    std::cerr << "ground_station: cannot listen on " << options.bind << ":" << options.port
+              << " (address in use, or not an address of this machine)\n";
+    return 2;
+  }
+  if (!is_loopback(options.bind))
+    std::cerr << "ground_station: WARNING: serving on " << options.bind
+              << ": anyone who can reach this machine on port " << port << " can watch and steer the swarm\n";
+  std::thread http([&server] { server.listen_after_bind(); });
+  const std::string host = options.bind == "0.0.0.0" ? "127.0.0.1" : options.bind;
+  std::cout << "dashboard: http://" << (host.find(':') != std::string::npos ? "[" + host + "]" : host) << ":" << port << "/" << std::endl;
+  spdlog::info("serving the dashboard on {}:{} (DDS domain {})", options.bind, port, dds_options.domain_id);
+
+  bool had_world = false;
+  while (!stop.load()) {
+    if (const auto world = client.known_world()) {
+      if (!had_world) spdlog::info("found the swarm '{}' ({} vehicles)", world->scenario, world->vehicles.size());
+      had_world = true;
+      model.set_world({world->scenario, world->limits, true});
+    }
+    const Mission mission = client.mission();
+    if (mission.revisions.complete()) model.set_mission(mission, wall_seconds());
+    feed.feed(model);
+    if (!client.read_only_reason().empty()) model.set_controls(false, client.read_only_reason());
+    else if (!had_world) model.set_controls(false, "no running swarm found yet");
+    else model.set_controls(true, "");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  server.stop();
+  http.join();
+  spdlog::info("dashboard stopped");
+  return 0;
+}
+
+}  // namespace swarm

@@ -1,0 +1,79 @@
+// The dashboard in a real browser (label browser): Debian's chromium,
+// headless, driven by puppeteer-core (tests/browser/dashboard_browser.cjs)
+// against a flying swarm; what the page did is checked in the recorder's
+// files. Skipped, with the reason, when chromium, node or puppeteer-core is
+// missing (deploy/setup_browser.sh installs them). DDS domain 104.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "dashboard_harness.hpp"
+#include "process_harness.hpp"
+
+namespace swarm::test {
+namespace {
+
+std::string npm_dir() {
+  if (const char* d = std::getenv("SWARM_NPM_DIR"); d && *d) return d;
+  const char* home = std::getenv("HOME");
+  return std::string(home && *home ? home : "/root") + "/.cache/quadswarm/npm";
+}
+
+std::string find_node() {
+  for (const char* p : {"/usr/bin/node", "/usr/bin/nodejs", "/usr/local/bin/node"})
+    if (std::filesystem::exists(p)) return p;
+  return "";
+}
+
+TEST(DashboardBrowser, PageShowsTheSwarmAndSteersIt) {
+  const std::string chromium = std::getenv("SWARM_CHROMIUM") ? std::getenv("SWARM_CHROMIUM") : "/usr/bin/chromium";
+  const std::string node = find_node();
+  if (!std::filesystem::exists(chromium)) GTEST_SKIP() << "no chromium at " << chromium << " (apt-get install chromium; deploy/setup.sh)";
+  if (node.empty()) GTEST_SKIP() << "no node (apt-get install nodejs npm; deploy/setup.sh)";
+  if (!std::filesystem::exists(npm_dir() + "/node_modules/puppeteer-core/package.json"))
+    GTEST_SKIP() << "no puppeteer-core in " << npm_dir() << " (deploy/setup_browser.sh installs it)";
+
+  const std::string dir = scratch_dir("dashboard_browser");
+  Swarm swarm(dir, 104, scenario("paper_delta.yaml"));
+  const std::string run = dir + "/run";
+  Dashboard dash(dir, 104);
+  ASSERT_GT(dash.port, 0) << read_text(dash.log);
+  // Realtime, 3 x faster than the wall clock (the agents too, 300 Hz: the
+  // control rate stays 100 per simulated second): a page acts in wall time,
+  // and lockstep (17 x here) settles before the page has loaded. 150 s of
+  // simulated time are about 50 s of wall time; a slower machine slips the
+  // simulated clock, and every check below is in simulated time.
+  swarm.start_sim({"--clock", "realtime", "--realtime-factor", "3", "--duration", "400"});
+  for (int id : {1, 2, 3}) swarm.start_agent(id, {"--rate", "300"});
+  swarm.start_recorder(run, {"--duration", "150", "--quiet"});
+
+  const std::string shot = dir + "/dashboard.png";
+  const std::string out = dir + "/browser.out";
+  Process browser({node, source_dir() + "/tests/browser/dashboard_browser.cjs", dash.url(), shot}, out);
+  const int code = browser.wait(120.0);
+  const std::string text = read_text(out);
+  ASSERT_EQ(code, 0) << text << "\n" << read_text(dash.log);
+  const auto result = nlohmann::json::parse(text.substr(text.rfind("\n{") == std::string::npos ? 0 : text.rfind("\n{") + 1));
+  EXPECT_TRUE(result["failures"].empty()) << text;
+  EXPECT_TRUE(std::filesystem::exists(shot));
+  EXPECT_GT(std::filesystem::file_size(shot), 10000u);
+  std::cout << "page: " << result["updates_per_s"] << " updates/s, " << result["frames_per_s"] << " frames/s; screenshot " << shot << "\n";
+  const double gx = result["goal_clicked"]["x"], gy = result["goal_clicked"]["y"];
+
+  // The click's goal reached the swarm: in the recorder's files.
+  ASSERT_EQ(swarm.recorder->wait(300.0), 0) << read_text(dir + "/ground_station.log");
+  const auto summary = read_json(run + "/summary.json");
+  // The click's inverse transform lands within a few mm of the aimed point.
+  EXPECT_NEAR(summary["goal"][0].get<double>(), gx, 0.05) << summary.dump();
+  EXPECT_NEAR(summary["goal"][1].get<double>(), gy, 0.05);
+  EXPECT_LT(summary["goal_error_m"].get<double>(), 0.1) << "the swarm did not fly to the clicked goal";
+  const std::string mission_csv = read_text(run + "/mission.csv");
+  EXPECT_NE(mission_csv.find(",goal,2,"), std::string::npos) << mission_csv;
+  EXPECT_NE(mission_csv.find(",0.4,"), std::string::npos) << "the page's obstacle is not in mission.csv:\n" << mission_csv;
+  dash.process->signal(SIGINT);
+  EXPECT_EQ(dash.process->wait(10.0), 0) << read_text(dash.log);
+}
+
+}  // namespace
+}  // namespace swarm::test

@@ -1,0 +1,191 @@
+// The dashboard's model (ground_station/dashboard_model.hpp): the JSON of the
+// HTTP API and the strict parsing of its request bodies into CLI words.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "ground_station/dashboard_model.hpp"
+
+namespace swarm {
+namespace {
+
+using nlohmann::json;
+using Words = std::vector<std::string>;
+
+Mission delta_mission() {
+  Mission m;
+  m.formation.name = "delta";
+  m.formation.members = {1, 2, 3};
+  m.formation.leader = 1;
+  m.formation.edges = {{1, 2, 2.0}, {1, 3, 2.0}, {2, 3, 2.0}};
+  m.goal = Vec2(3, 2);
+  Obstacle o;
+  o.id = 4;
+  o.center = Vec2(1, 1);
+  o.radius = 0.5;
+  m.obstacles = {o};
+  return m;
+}
+
+std::vector<VehicleSnapshot> triangle(double side) {
+  std::vector<VehicleSnapshot> v(3);
+  v[0].id = 1;
+  v[1].id = 2;
+  v[1].state.position = {side, 0, 1};
+  v[2].id = 3;
+  v[2].state.position = {side / 2, side * std::sqrt(3.0) / 2, 1};
+  v[0].state.position.z() = 1;
+  v[2].mode = VehicleMode::kFailsafe;
+  return v;
+}
+
+TEST(DashboardModel, StateCarriesVehiclesErrorsMissionAndHealth) {
+  DashboardModel model(0.05);
+  model.set_world({"paper_delta", WorldLimits{}, true});
+  model.set_mission(delta_mission(), 0.0);
+  model.on_state(12.5, 1250, true, 9.5, triangle(2.5), 1.0);
+  AgentHealth h;
+  h.loop_period = 0.01;
+  h.neighbours_lost = 1;
+  h.received_wall_s = 0.5;
+  model.on_status(2, h);
+  const json s = json::parse(model.state_json(1.2));
+  EXPECT_EQ(s["scenario"], "paper_delta");
+  EXPECT_TRUE(s["connected"].get<bool>());
+  EXPECT_DOUBLE_EQ(s["time"].get<double>(), 12.5);
+  EXPECT_EQ(s["clock"], "lockstep");
+  EXPECT_DOUBLE_EQ(s["speed"].get<double>(), 9.5);
+  ASSERT_EQ(s["vehicles"].size(), 3u);
+  EXPECT_EQ(s["vehicles"][1]["id"], 2);
+  EXPECT_DOUBLE_EQ(s["vehicles"][1]["position"][0].get<double>(), 2.5);
+  EXPECT_EQ(s["vehicles"][2]["mode"], "failsafe");
+  // Every side is 2.5 m for 2 m wanted: error L_ijd - L_ij = -0.5 on each edge (eq. 16).
+  EXPECT_NEAR(s["errors"]["max"].get<double>(), 0.5, 1e-4);
+  ASSERT_EQ(s["errors"]["pairs"].size(), 3u);
+  EXPECT_NEAR(s["errors"]["pairs"][0][3].get<double>(), -0.5, 1e-4);
+  EXPECT_NEAR(s["errors"]["min_separation"].get<double>(), 2.5, 1e-4);
+  EXPECT_EQ(s["mission"]["revisions"]["goal"], 1);
+  EXPECT_EQ(s["mission"]["obstacles"][0]["id"], 4);
+  ASSERT_EQ(s["health"].size(), 1u);
+  EXPECT_EQ(s["health"][0]["neighbours_lost"], 1);
+  EXPECT_NEAR(s["health"][0]["age"].get<double>(), 0.7, 1e-3);
+  // 5 s without a state: no longer connected.
+  EXPECT_FALSE(json::parse(model.state_json(6.0))["connected"].get<bool>());
+}
+
+TEST(DashboardModel, MissionChangesAreEventsWithTheirRevisions) {
+  DashboardModel model;
+  Mission m = delta_mission();
+  model.set_mission(m, 0);
+  model.set_mission(m, 0);  // unchanged: no second event
+  m.goal = Vec2(5, -1);
+  m.revisions.goal = 2;
+  model.set_mission(m, 0);
+  model.add_event(3.0, "failsafe_enter", "vehicle 2 entered failsafe", 0);
+  const json e = json::parse(model.events_json(0));
+  ASSERT_EQ(e["events"].size(), 3u);
+  EXPECT_EQ(e["events"][1]["kind"], "mission");
+  EXPECT_NE(e["events"][1]["text"].get<std::string>().find("goal (5, -1) rev 2"), std::string::npos) << e.dump();
+  EXPECT_EQ(json::parse(model.events_json(2))["events"].size(), 1u);
+  EXPECT_EQ(e["last_event"], 3);
+  const json mission = json::parse(model.mission_json());
+  EXPECT_EQ(mission["formation"]["edges"].size(), 3u);
+  EXPECT_EQ(mission["revisions"]["goal"], 2);
+}
+
+TEST(DashboardModel, HistoryIsSampledAndRestartsWithTheSimulator) {
+  DashboardModel model;
+  model.set_mission(delta_mission(), 0);
+  for (int i = 0; i <= 100; ++i) model.on_state(i * 0.01, i, false, 1, triangle(2.0), 0);
+  EXPECT_EQ(json::parse(model.history_json())["time"].size(), 11u);  // every 0.1 s
+  model.on_state(0.0, 0, false, 1, triangle(2.0), 0);                // a new simulator
+  EXPECT_EQ(json::parse(model.history_json())["time"].size(), 1u);
+}
+
+TEST(DashboardRequests, BodiesBecomeTheCliWords) {
+  const Mission m = delta_mission();
+  EXPECT_EQ(injection_words("goal", R"({"x": 5, "y": -1.25})", m), (Words{"goal", "--x", "5", "--y", "-1.25"}));
+  EXPECT_EQ(injection_words("clear-goal", "", m), (Words{"clear-goal"}));
+  EXPECT_EQ(injection_words("obstacle", R"({"action":"add","x":1,"y":0,"radius":0.4})", m),
+            (Words{"obstacle", "add", "--id", "5", "--x", "1", "--y", "0", "--radius", "0.4"}));  // next free id
+  EXPECT_EQ(injection_words("obstacle", R"({"action":"remove","id":4})", m), (Words{"obstacle", "remove", "--id", "4"}));
+  EXPECT_EQ(injection_words("leader", R"({"id":2})", m), (Words{"leader", "--id", "2"}));
+  EXPECT_EQ(injection_words("formation", R"({"shape":"line","spacing":2,"members":[1,2,3]})", m),
+            (Words{"formation", "--shape", "line", "--spacing", "2", "--members", "1,2,3"}));
+  EXPECT_EQ(injection_words("formation", R"({"distances":[[0,2],[2,0]]})", m), (Words{"formation", "--distances", "[[0,2],[2,0]]"}));
+  // A double survives the trip through text unchanged.
+  const auto w = injection_words("goal", R"({"x": 0.1, "y": 3.0000000000000004})", m);
+  EXPECT_EQ(std::stod(w[2]), 0.1);
+  EXPECT_EQ(std::stod(w[4]), 3.0000000000000004);
+}
+
+TEST(DashboardRequests, BadBodiesAreRefusedWithAMessage) {
+  const Mission m = delta_mission();
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"goal", "not json"},
+      {"goal", R"({"x": NaN, "y": 1})"},
+      {"goal", R"({"x": "5", "y": 1})"},
+      {"goal", R"({"x": 5})"},
+      {"goal", R"({"x": 5, "y": 1, "z": 2})"},
+      {"goal", R"([5, 1])"},
+      {"goal", R"({"x": null, "y": 1})"},
+      {"goal", R"({"x": 1e999, "y": 1})"},
+      {"clear-goal", R"({"x": 1})"},
+      {"obstacle", R"({"x": 1, "y": 1, "radius": 1})"},
+      {"obstacle", R"({"action": "explode", "id": 1})"},
+      {"obstacle", R"({"action": "move", "x": 1, "y": 1, "radius": 1})"},
+      {"obstacle", R"({"action": "remove", "id": 1.5})"},
+      {"obstacle", R"({"action": "remove", "id": -3})"},
+      {"obstacle", R"({"action": "remove", "id": 1, "x": 2})"},
+      {"leader", R"({"id": "2"})"},
+      {"leader", R"({"id": 0})"},
+      {"formation", R"({"spacing": 2})"},
+      {"formation", R"({"shape": 3})"},
+      {"formation", R"({"shape": "line", "members": []})"},
+      {"formation", R"({"shape": "line", "members": [1, "x"]})"},
+      {"formation", R"({"distances": [[0, "2"], [2, 0]]})"},
+      {"formation", R"({"distances": 5})"},
+      {"teleport", R"({})"},
+  };
+  for (const auto& [item, body] : bad) {
+    try {
+      injection_words(item, body, m);
+      ADD_FAILURE() << item << " " << body << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_GT(std::string(e.what()).size(), 5u) << body;
+    }
+  }
+}
+
+// Random bytes and mutated bodies: only std::invalid_argument ever leaves.
+TEST(DashboardRequests, RandomBodiesNeverThrowAnythingElse) {
+  const Mission m = delta_mission();
+  std::mt19937 rng(14);
+  const std::vector<std::string> seeds = {R"({"x": 5, "y": -1})", R"({"action":"add","x":1,"y":0,"radius":0.4})",
+                                          R"({"shape":"line","spacing":2,"members":[1,2,3]})", R"({"distances":[[0,2],[2,0]]})"};
+  const std::vector<std::string> items = {"goal", "clear-goal", "obstacle", "formation", "leader"};
+  for (int i = 0; i < 20000; ++i) {
+    std::string body = seeds[rng() % seeds.size()];
+    const int edits = 1 + static_cast<int>(rng() % 6);
+    for (int k = 0; k < edits && !body.empty(); ++k) {
+      const std::size_t at = rng() % body.size();
+      switch (rng() % 3) {
+        case 0: body[at] = static_cast<char>(rng() % 256); break;
+        case 1: body.erase(at, 1); break;
+        default: body.insert(at, 1, "{}[]\",:0123456789e-.nulltruefalse"[rng() % 33]); break;
+      }
+    }
+    try {
+      injection_words(items[rng() % items.size()], body, m);
+    } catch (const std::invalid_argument&) {
+    } catch (const std::exception& e) {
+      FAIL() << "body " << body << " threw " << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace swarm
