@@ -33,6 +33,9 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
                               an empty or missing DIR (or one missing a participant of the scenario)
                               is first filled by deploy/make_pki.sh SCENARIO DIR (keys kept)
   --security-level encrypt|sign  what make_pki.sh makes a new DIR with (default encrypt)
+  --dashboard PORT            also serve the live dashboard (ground_station serve, docs/dashboard.md)
+                              on http://127.0.0.1:PORT/ for the run (0: any free port)
+  --dashboard-bind ADDR       the dashboard's address (default 127.0.0.1; 0.0.0.0: every interface, warned)
   --quiet                     no live lines
   -h, --help                  this text
 
@@ -58,7 +61,7 @@ for arg in "$@"; do
 done
 CLOCK=lockstep; DURATION=""; UNTIL=""; DOMAIN="${SWARM_DOMAIN:-0}"; TRANSPORT="${SWARM_TRANSPORT:-local}"
 PER_PROC=1; STATUS_EVERY=""; STATE_FAULTS=""; COMMAND_FAULTS=""; FAULT_LAYER=""; OUT="runs"; RUN_DIR=""; QUIET=""
-SECURITY=""; SECURITY_LEVEL=encrypt
+SECURITY=""; SECURITY_LEVEL=encrypt; DASHBOARD=""; DASHBOARD_BIND=127.0.0.1
 while [ $# -gt 0 ]; do
   case "$1" in
     --until-settled) UNTIL="--until-settled"; shift;;
@@ -70,6 +73,8 @@ while [ $# -gt 0 ]; do
     --fault-layer) need_value "$@"; FAULT_LAYER="$2"; shift 2;;
     --security) need_value "$@"; SECURITY="$2"; shift 2;;
     --security-level) need_value "$@"; SECURITY_LEVEL="$2"; shift 2;;
+    --dashboard) need_value "$@"; DASHBOARD="$2"; shift 2;;
+    --dashboard-bind) need_value "$@"; DASHBOARD_BIND="$2"; shift 2;;
     -h|--help) usage; exit 0;;
     *) launcher_option "$@"  # --clock --duration --domain --out --run-dir --build-dir --quiet (lib.sh)
        [ "$OPT_SHIFT" -gt 0 ] || die "unknown option '$1' (see --help)"
@@ -84,6 +89,7 @@ case "$FAULT_LAYER" in sim|wire) ;; *) die "--fault-layer must be sim or wire";;
 [[ "$PER_PROC" =~ ^[1-9][0-9]*$ ]] || die "--agents-per-process must be a whole number >= 1"
 [ -n "$STATUS_EVERY" ] || { [ "$CLOCK" = lockstep ] && STATUS_EVERY=10 || STATUS_EVERY=1; }
 [[ "$STATUS_EVERY" =~ ^[0-9]+$ ]] || die "--status-every must be a whole number >= 0"
+[ -z "$DASHBOARD" ] || [[ "$DASHBOARD" =~ ^[0-9]+$ && "$DASHBOARD" -le 65535 ]] || die "--dashboard must be a TCP port 0..65535"
 require_exes sim_world/sim_world agents/agent ground_station/ground_station
 
 # Vehicle ids and duration from the simulator, which parses and validates the
@@ -183,6 +189,17 @@ done
 "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" record "$SCENARIO" --run-dir "$RUN_DIR" "${DUR_ARGS[@]}" $UNTIL $QUIET \
   --idle-timeout 30 > "$RUN_DIR/ground_station.out" 2> "$RUN_DIR/ground_station.log" &
 GS_PID=$!
+if [ -n "$DASHBOARD" ]; then
+  # The ground station's credentials under --security: the page may steer.
+  "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" serve "$SCENARIO" --port "$DASHBOARD" \
+    --bind "$DASHBOARD_BIND" > "$RUN_DIR/dashboard.log" 2>&1 &
+  PIDS+=($!); NAMES+=(dashboard); LOGS+=("$RUN_DIR/dashboard.log")
+  for _ in $(seq 100); do grep -q "dashboard: http://" "$RUN_DIR/dashboard.log" 2>/dev/null && break; sleep 0.1; done
+  grep -h "WARNING" "$RUN_DIR/dashboard.log" >&2
+  url="$(grep -o "http://[^ ]*" "$RUN_DIR/dashboard.log" | head -1)"
+  [ -n "$url" ] && echo "run_swarm: dashboard at $url (log $RUN_DIR/dashboard.log)" ||
+    warn "the dashboard did not start: $(tail -1 "$RUN_DIR/dashboard.log")"
+fi
 tail -n +1 -f --pid="$GS_PID" "$RUN_DIR/ground_station.out" &
 TAIL_PID=$!
 
