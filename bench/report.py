@@ -694,9 +694,12 @@ def main():
     def variant_of(r):
         if not (r.get("prefix", "") == "chrt -f 10" or "--rt-priority" in r.get("rtflags", "")):
             return "plain"
-        return "fifo_batched" if int(r.get("agents_per_process", 1)) > 1 else "fifo"
+        if int(r.get("agents_per_process", 1)) > 1:
+            return "fifo_batched"
+        return "fifo_sim_above" if r.get("simflags", r.get("rtflags", "")) != r.get("rtflags", "") else "fifo"
     for variant, key in (("plain", "plain"), ("SCHED_FIFO 10 (--rt-priority 10 --lock-memory)", "fifo"),
-                         ("SCHED_FIFO 10, the 10 agents in one process", "fifo_batched")):
+                         ("SCHED_FIFO 10, the 10 agents in one process", "fifo_batched"),
+                         ("SCHED_FIFO 10, sim_world at 11 (run_swarm.sh --rt-priority 10)", "fifo_sim_above")):
         rows, _ = realtime_section([r for r in runs if r["section"] == "realtime_hog" and variant_of(r) == key])
         for row in rows:
             row["variant"] = variant

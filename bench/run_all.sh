@@ -32,7 +32,7 @@
 #             sense-to-actuate p50/p99/max and loop-period error
 # Discovery times come from every launch of the lockstep and realtime sections.
 #
-# DDS domains 110-129 only (113: ping-pong; 114-115: ablation over builds; 116-118: hog). Every process this script starts is stopped on
+# DDS domains 110-129 only (113: ping-pong; 114-115: ablation over builds; 116-119: hog). Every process this script starts is stopped on
 # exit (trap), also on Ctrl-C. Total run time: ~10-13 minutes (--quick: ~4).
 set -uo pipefail
 
@@ -272,6 +272,7 @@ fi
 launch_realtime() {
   local name="$1" per="$2" duration="$3" domain="$4" label="$5" status_every="${6:-1}" prefix="${7:-}" section="${8:-realtime}"
   local rtflags="${9:-}"  # e.g. --rt-priority 10 --lock-memory, for sim_world and the agents
+  local simflags="${10:-$rtflags}"  # sim_world's own, if it differs (the launcher's --rt-priority: one above)
   local dir="$WORK/$section/$label" scen="$SCEN/$name.yaml"
   rm -rf "$dir"; mkdir -p "$dir"
   cp "$scen" "$dir/scenario.yaml"
@@ -284,7 +285,7 @@ launch_realtime() {
   t0=$(now)
   # shellcheck disable=SC2086  # prefix: a command and its words (chrt -f 10)
   $prefix "$BUILD/sim_world/sim_world" "$scen" --clock realtime --domain "$domain" --transport local \
-    --min-state-readers $((nprocs + 1)) --duration "$duration" --stats "$dir/sim_stats.json" $rtflags > "$dir/sim_world.log" 2>&1 &
+    --min-state-readers $((nprocs + 1)) --duration "$duration" --stats "$dir/sim_stats.json" $simflags > "$dir/sim_world.log" 2>&1 &
   local sim=$!; track $sim; pids+=($sim)
   for g in "${groups[@]}"; do
     # shellcheck disable=SC2086
@@ -307,7 +308,7 @@ launch_realtime() {
   for _ in $(seq 100); do kill -0 $gs 2>/dev/null || break; sleep 0.1; done
   stop_and_reap "${pids[@]:1}"
   stop_and_reap $sp
-  manifest "{\"section\": \"$section\", \"prefix\": \"$prefix\", \"rtflags\": \"$rtflags\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"realtime\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"agent_processes\": $nprocs, \"status_every\": $status_every, \"launcher\": \"bench/run_all.sh (recorder on udp)\", \"run_dir\": \"$dir\", \"samples\": \"$dir/samples\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
+  manifest "{\"section\": \"$section\", \"prefix\": \"$prefix\", \"rtflags\": \"$rtflags\", \"simflags\": \"$simflags\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"realtime\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"agent_processes\": $nprocs, \"status_every\": $status_every, \"launcher\": \"bench/run_all.sh (recorder on udp)\", \"run_dir\": \"$dir\", \"samples\": \"$dir/samples\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
   log "  $label: sim rc $rc, $(grep -ho 'end at .*' "$dir/sim_world.log" 2>/dev/null | head -1 | cut -c1-160)"
 }
 
@@ -327,12 +328,13 @@ fi
 # N = 10 at 100 Hz while stress-ng loads both cores, without and with SCHED_FIFO
 # priority 10 for sim_world and the agents (--rt-priority 10 --lock-memory; the
 # recorder stays SCHED_OTHER), and SCHED_FIFO with the ten agents in one
-# process (4 processes at one priority instead of 12), interleaved per repeat.
+# process (4 processes at one priority instead of 12), and sim_world one priority
+# above the agents (deploy/run_swarm.sh --rt-priority 10), interleaved per repeat.
 if want hog; then
   if command -v stress-ng > /dev/null && chrt -f 10 true 2> /dev/null; then
     log "realtime N = 10 under stress-ng --cpu 2, plain, --rt-priority 10 --lock-memory, and that with the agents in one process ($REPEATS runs each)"
     DR=${DR:-12}; [ $QUICK -eq 1 ] && DR=8
-    hog_s=$(( REPEATS * 3 * (DR + 20) + 30 ))
+    hog_s=$(( REPEATS * 4 * (DR + 20) + 30 ))
     stress-ng --cpu 2 --timeout "${hog_s}s" > "$WORK/stress-ng.log" 2>&1 &
     hog=$!; track $hog
     saved_budget=$WAIT_BUDGET; WAIT_BUDGET=0  # the machine is busy on purpose
@@ -340,6 +342,8 @@ if want hog; then
       launch_realtime grid_10 1 $DR 116 "hog_plain_r$r" 1 "" realtime_hog
       launch_realtime grid_10 1 $DR 117 "hog_fifo_r$r" 1 "" realtime_hog "--rt-priority 10 --lock-memory"
       launch_realtime grid_10 10 $DR 118 "hog_fifo_batched_r$r" 1 "" realtime_hog "--rt-priority 10 --lock-memory"
+      launch_realtime grid_10 1 $DR 119 "hog_fifo_sim_above_r$r" 1 "" realtime_hog "--rt-priority 10 --lock-memory" \
+        "--rt-priority 11 --lock-memory"
     done
     WAIT_BUDGET=$saved_budget
     stop_and_reap $hog

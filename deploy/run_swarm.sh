@@ -33,6 +33,10 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
                               an empty or missing DIR (or one missing a participant of the scenario)
                               is first filled by deploy/make_pki.sh SCENARIO DIR (keys kept)
   --security-level encrypt|sign  what make_pki.sh makes a new DIR with (default encrypt)
+  --rt-priority N             SCHED_FIFO: the agents at priority N, sim_world at N + 1 (1..98), so the
+                              simulator's tick never waits behind an agent; the recorder stays normal
+                              (needs root, CAP_SYS_NICE or an rtprio limit; docs/performance.md)
+  --lock-memory               sim_world and the agents lock their memory (mlockall)
   --dashboard PORT            also serve the live dashboard (ground_station serve, docs/dashboard.md)
                               on http://127.0.0.1:PORT/ for the run (0: any free port)
   --dashboard-bind ADDR       the dashboard's address (default 127.0.0.1; 0.0.0.0: every interface, warned)
@@ -61,7 +65,7 @@ for arg in "$@"; do
 done
 CLOCK=lockstep; DURATION=""; UNTIL=""; DOMAIN="${SWARM_DOMAIN:-0}"; TRANSPORT="${SWARM_TRANSPORT:-local}"
 PER_PROC=1; STATUS_EVERY=""; STATE_FAULTS=""; COMMAND_FAULTS=""; FAULT_LAYER=""; OUT="runs"; RUN_DIR=""; QUIET=""
-SECURITY=""; SECURITY_LEVEL=encrypt; DASHBOARD=""; DASHBOARD_BIND=127.0.0.1
+SECURITY=""; SECURITY_LEVEL=encrypt; DASHBOARD=""; DASHBOARD_BIND=127.0.0.1; RT_PRIORITY=""; LOCK_MEMORY=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --until-settled) UNTIL="--until-settled"; shift;;
@@ -74,6 +78,8 @@ while [ $# -gt 0 ]; do
     --security) need_value "$@"; SECURITY="$2"; shift 2;;
     --security-level) need_value "$@"; SECURITY_LEVEL="$2"; shift 2;;
     --dashboard) need_value "$@"; DASHBOARD="$2"; shift 2;;
+    --rt-priority) need_value "$@"; RT_PRIORITY="$2"; shift 2;;
+    --lock-memory) LOCK_MEMORY=(--lock-memory); shift;;
     --dashboard-bind) need_value "$@"; DASHBOARD_BIND="$2"; shift 2;;
     -h|--help) usage; exit 0;;
     *) launcher_option "$@"  # --clock --duration --domain --out --run-dir --build-dir --quiet (lib.sh)
@@ -90,6 +96,10 @@ case "$FAULT_LAYER" in sim|wire) ;; *) die "--fault-layer must be sim or wire";;
 [ -n "$STATUS_EVERY" ] || { [ "$CLOCK" = lockstep ] && STATUS_EVERY=10 || STATUS_EVERY=1; }
 [[ "$STATUS_EVERY" =~ ^[0-9]+$ ]] || die "--status-every must be a whole number >= 0"
 [ -z "$DASHBOARD" ] || [[ "$DASHBOARD" =~ ^[0-9]+$ && "$DASHBOARD" -le 65535 ]] || die "--dashboard must be a TCP port 0..65535"
+[ -z "$RT_PRIORITY" ] || { [[ "$RT_PRIORITY" =~ ^[1-9][0-9]?$ ]] && [ "$RT_PRIORITY" -le 98 ]; } ||
+  die "--rt-priority must be 1..98 (sim_world runs one above the agents)"
+SIM_RT=("${LOCK_MEMORY[@]}"); AGENT_RT=("${LOCK_MEMORY[@]}")
+[ -n "$RT_PRIORITY" ] && SIM_RT+=(--rt-priority $((RT_PRIORITY + 1))) && AGENT_RT+=(--rt-priority "$RT_PRIORITY")
 require_exes sim_world/sim_world agents/agent ground_station/ground_station
 
 # Vehicle ids and duration from the simulator, which parses and validates the
@@ -176,14 +186,14 @@ fi
 SIM_TRANSPORT=("${COMMON[@]}" "${SEC_SIM[@]}")
 
 echo "run_swarm: '$NAME', ${#IDS[@]} vehicles in $NPROCS agent process(es), $CLOCK clock, domain $DOMAIN, $TRANSPORT${SECURITY:+, secured by $SECURITY}, status every $STATUS_EVERY cycle(s); logs in $RUN_DIR"
-"$BUILD/sim_world/sim_world" "$SCENARIO" --clock "$CLOCK" "${SIM_TRANSPORT[@]}" "${SIM_FAULTS[@]}" \
+"$BUILD/sim_world/sim_world" "$SCENARIO" --clock "$CLOCK" "${SIM_TRANSPORT[@]}" "${SIM_FAULTS[@]}" "${SIM_RT[@]}" \
   --min-state-readers $((NPROCS + 1)) "${DUR_ARGS[@]}" --stats "$RUN_DIR/sim_stats.json" > "$RUN_DIR/sim_world.log" 2>&1 &
 PIDS+=($!); NAMES+=(sim_world); LOGS+=("$RUN_DIR/sim_world.log")
 for g in "${GROUPS_[@]}"; do
   GROUP_FAULTS=("${AGENT_FAULTS[@]}")
   [ -n "$WIRE_FAULT_IDS" ] && [[ "$WIRE_FAULT_IDS" != *",$g,"* ]] && GROUP_FAULTS=()
   mapfile -t SEC_AGENT < <(sec_agent "$g")
-  "$BUILD/agents/agent" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
+  "$BUILD/agents/agent" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${AGENT_RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
   PIDS+=($!); NAMES+=("agent $g"); LOGS+=("$RUN_DIR/agent_${g//,/_}.log")
 done
 "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" record "$SCENARIO" --run-dir "$RUN_DIR" "${DUR_ARGS[@]}" $UNTIL $QUIET \

@@ -1,12 +1,15 @@
 // --rt-priority, --cpu and --lock-memory (process/realtime.hpp): what the
 // kernel reports for every thread of the running processes, not what the
-// process says it did. Multi-process tier, DDS domains 125-127.
+// process says it did. Multi-process tier, DDS domains 125-128.
 #include <gtest/gtest.h>
 
 #include <sched.h>
 
+#include <csignal>
+
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "process/process_support.hpp"
@@ -106,6 +109,52 @@ TEST(RealtimeOptions, EveryThreadOfAFlyingSwarmRunsUnderTheAskedPolicyAndCpus) {
   }
   for (auto& a : swarm.agents) EXPECT_TRUE(a->running());
   EXPECT_TRUE(swarm.sim->running());
+}
+
+// The processes of this host whose command line holds every one of `words`.
+std::vector<pid_t> processes_with(const std::vector<std::string>& words) {
+  std::vector<pid_t> found;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = read_text(entry.path().string() + "/cmdline");
+    for (char& c : cmdline)
+      if (c == '\0') c = ' ';
+    bool all = !cmdline.empty();
+    for (const auto& w : words) all = all && cmdline.find(w) != std::string::npos;
+    if (all) found.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return found;
+}
+
+// deploy/run_swarm.sh --rt-priority N: the agents at N, sim_world one above
+// (its tick never waits behind an agent), the recorder left SCHED_OTHER.
+TEST(RealtimeOptions, LauncherRunsTheSimulatorOnePriorityAboveTheAgents) {
+  if (!may_use_fifo()) GTEST_SKIP() << "this test process may not use SCHED_FIFO (needs root or CAP_SYS_NICE)";
+  const std::string dir = scratch_dir("launcher_rt_priority");
+  Process launcher({"/bin/bash", source_dir() + "/deploy/run_swarm.sh", scenario("paper_delta.yaml"), "--clock", "realtime",
+                    "--duration", "60", "--rt-priority", "6", "--domain", "128", "--run-dir", dir + "/run",
+                    "--build-dir", build_dir(), "--quiet"},
+                   dir + "/launcher.log");
+  ASSERT_TRUE(wait_for_text(dir + "/run/sim_world.log", "agents matched", 60.0)) << read_text(dir + "/launcher.log");
+  const std::string run_dir = dir + "/run";
+  const auto policy_of = [](pid_t pid) {
+    std::set<std::pair<int, int>> seen;
+    for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task"))
+      seen.insert(priority_and_policy(task.path() / "stat"));
+    return seen;
+  };
+  const auto sims = processes_with({"sim_world/sim_world", run_dir});
+  const auto agents = processes_with({"agents/agent", "--domain 128"});
+  const auto recorders = processes_with({"ground_station/ground_station", run_dir});
+  ASSERT_EQ(sims.size(), 1u);
+  ASSERT_EQ(agents.size(), 3u);
+  ASSERT_EQ(recorders.size(), 1u);
+  EXPECT_EQ(policy_of(sims[0]), (std::set<std::pair<int, int>>{{7, SCHED_FIFO}})) << "sim_world, every thread";
+  for (pid_t a : agents) EXPECT_EQ(policy_of(a), (std::set<std::pair<int, int>>{{6, SCHED_FIFO}})) << "agent " << a;
+  EXPECT_EQ(policy_of(recorders[0]), (std::set<std::pair<int, int>>{{0, SCHED_OTHER}})) << "the recorder";
+  launcher.signal(SIGINT);
+  EXPECT_EQ(launcher.wait(30.0), 130) << read_text(dir + "/launcher.log");
 }
 
 TEST(RealtimeOptions, RefusedPriorityIsOneLineAndExitOne) {
