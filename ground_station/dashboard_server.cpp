@@ -1,5 +1,6 @@
 #include "ground_station/dashboard_server.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <iostream>
@@ -101,6 +102,9 @@ void reply(httplib::Response& res, int status, const std::string& body) {
   res.set_content(body, "application/json");
 }
 
+// 25 states a second to each open page (the issue asks for >= 20).
+constexpr std::chrono::milliseconds kStreamPeriod{40};
+
 bool is_loopback(const std::string& address) { return address.rfind("127.", 0) == 0 || address == "::1" || address == "localhost"; }
 
 }  // namespace
@@ -113,6 +117,7 @@ int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptio
   std::mutex inject_mutex;  // one change at a time: each builds on the revision before it
 
   httplib::Server server;
+  server.new_task_queue = [] { return new httplib::ThreadPool(16); };  // open pages hold one each (/api/stream)
   server.set_payload_max_length(1024 * 1024);  // beyond this httplib answers 413 itself
   server.set_keep_alive_max_count(1000);       // a polling page keeps its connection
   for (const auto& asset : web::kAssets) {
@@ -127,6 +132,25 @@ int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptio
       server.Get(path, [body, type](const httplib::Request&, httplib::Response& res) { res.set_content(body, type.c_str()); });
   }
   server.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.state_json(wall_seconds())); });
+  // Server-Sent Events: the state pushed every kStreamPeriod, so the page's
+  // rate does not depend on a request's round trip. Each open stream holds
+  // one of the server's worker threads (16, below).
+  server.Get("/api/stream", [&](const httplib::Request&, httplib::Response& res) {
+    res.set_header("Cache-Control", "no-store");
+    // On absolute deadlines: the time spent building and writing the state
+    // does not stretch the period.
+    auto next = std::make_shared<Clock::time_point>(Clock::now());
+    res.set_chunked_content_provider("text/event-stream", [&, next](std::size_t, httplib::DataSink& sink) {
+      if (stop.load()) {
+        sink.done();
+        return true;
+      }
+      *next = std::max(*next + kStreamPeriod, Clock::now() - kStreamPeriod);
+      std::this_thread::sleep_until(*next);
+      const std::string event = "data: " + model.state_json(wall_seconds()) + "\n\n";
+      return sink.write(event.data(), event.size());  // false: the page went away
+    });
+  });
   server.Get("/api/mission", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.mission_json()); });
   server.Get("/api/history", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.history_json()); });
   server.Get("/api/events", [&](const httplib::Request& req, httplib::Response& res) {
@@ -165,7 +189,10 @@ int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptio
         return reply(res, 400, error_json(e.what()));
       }
       const auto before = client.mission().revisions;
-      const auto problems = client.inject(event);
+      // 10 s for every reader's acknowledgement (the CLI waits 3 s): a page
+      // waits anyway, and a loaded machine (measured: load average 26 on 2
+      // cores) can take longer than 3 s.
+      const auto problems = client.inject(event, 10.0);
       const double t = model.sim_time();
       if (!problems.empty()) {
         model.add_event(t, "rejected", describe(event) + ": " + problems.front(), wall_seconds());

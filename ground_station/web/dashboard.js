@@ -1,4 +1,4 @@
-// quadswarm dashboard: polls GET /api/state (25 Hz), draws the arena, the
+// quadswarm dashboard: receives the state 25 times a second (GET /api/stream), draws the arena, the
 // error plot, the agents' health and the events; the controls POST to the
 // API (docs/dashboard.md), which validates exactly as the ground_station CLI.
 "use strict";
@@ -281,34 +281,51 @@ async function fetchEvents() {
   }
 }
 
-// Fetching and drawing are decoupled: states arrive at up to 25 Hz whatever
+// Receiving and drawing are decoupled: states arrive at 25 Hz whatever
 // the drawing costs; each animation frame draws the newest one (the plot,
 // the costliest part with its 6000-point history, at most 5 times a second).
 let pending = null, lastPlot = 0, frames = 0;
+function receive(s) {
+  dashboard.state = s;
+  tolerance = s.errors.settle_tolerance;
+  if (s.time !== lastTime) rateCount++;
+  addTrails(s);
+  addHistory(s);
+  lastTime = s.time;
+  pending = s;
+  if (s.last_event > lastEvent) fetchEvents();
+}
+
+function countRates() {
+  const now = performance.now();
+  if (now - rateSince < 1000) return;
+  dashboard.rate = rateCount * 1000 / (now - rateSince);
+  dashboard.fps = frames * 1000 / (now - rateSince);
+  $("rate").textContent = dashboard.rate.toFixed(0);
+  $("fps").textContent = dashboard.fps.toFixed(0);
+  rateCount = 0; frames = 0; rateSince = now;
+}
+
+// The server pushes the state 25 times a second (GET /api/stream, Server-Sent
+// Events); the browser reconnects by itself when the stream breaks. Polling
+// GET /api/state is the fallback for a browser without EventSource.
+function stream() {
+  const source = new EventSource("/api/stream");
+  source.onmessage = (ev) => {
+    try { receive(JSON.parse(ev.data)); } catch (err) { /* a torn event: the next one follows */ }
+  };
+  source.onerror = () => { $("link").textContent = "reconnecting…"; $("link").className = "down"; };
+  setInterval(countRates, 250);
+}
+
 async function poll() {
   const started = performance.now();
   try {
-    const r = await fetch("/api/state", { cache: "no-store" });
-    const s = await r.json();
-    dashboard.state = s;
-    tolerance = s.errors.settle_tolerance;
-    if (s.time !== lastTime) rateCount++;
-    addTrails(s);
-    addHistory(s);
-    lastTime = s.time;
-    pending = s;
-    if (s.last_event > lastEvent) fetchEvents();
+    receive(await (await fetch("/api/state", { cache: "no-store" })).json());
   } catch (err) {
     $("link").textContent = "server unreachable"; $("link").className = "down";
   }
-  const now = performance.now();
-  if (now - rateSince >= 1000) {
-    dashboard.rate = rateCount * 1000 / (now - rateSince);
-    dashboard.fps = frames * 1000 / (now - rateSince);
-    $("rate").textContent = dashboard.rate.toFixed(0);
-    $("fps").textContent = dashboard.fps.toFixed(0);
-    rateCount = 0; frames = 0; rateSince = now;
-  }
+  countRates();
   setTimeout(poll, Math.max(0, POLL_MS - (performance.now() - started)));
 }
 
@@ -402,4 +419,4 @@ $("formation").addEventListener("click", () => {
 });
 $("setleader").addEventListener("click", () => post("leader", { id: Number($("leader").value) }));
 
-loadHistory().then(() => { poll(); requestAnimationFrame(frame); });
+loadHistory().then(() => { if (window.EventSource) stream(); else poll(); requestAnimationFrame(frame); });

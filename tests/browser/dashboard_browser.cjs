@@ -107,14 +107,14 @@ async function freeSpot(page, clearance, avoidSegment) {
     if (!goal) throw new Error("no free spot for a goal in view");
     result.goal_clicked = goal;
     await clickWorld(page, goal.x, goal.y);
-    if (await waitFor(page, () => (window.dashboard.lastMessage || "").length > 0, null, 20000, "an answer to the goal click")) {
+    if (await waitFor(page, () => (window.dashboard.lastMessage || "").length > 0, null, 45000, "an answer to the goal click")) {
       result.goal_message = await page.evaluate(() => window.dashboard.lastMessage);
       if (!result.goal_message.startsWith("applied")) failures.push(`goal click not applied: ${result.goal_message}`);
     }
     await waitFor(page, (g) => {
       const m = window.dashboard.state.mission;
       return m && m.goal && Math.hypot(m.goal[0] - g.x, m.goal[1] - g.y) < 0.1 && m.revisions.goal >= 2;
-    }, goal, 20000, "the new goal in the page's state");
+    }, goal, 45000, "the new goal in the page's state");
     result.goal = await page.evaluate(() => window.dashboard.state.mission.goal);
 
     // A refused change shows its reason: an obstacle of radius 0.
@@ -130,7 +130,7 @@ async function freeSpot(page, clearance, avoidSegment) {
     await page.evaluate(() => { window.dashboard.lastMessage = ""; });
     expectRejection = true;
     await clickWorld(page, obstacle.x, obstacle.y);
-    if (await waitFor(page, () => (window.dashboard.lastMessage || "").length > 0, null, 20000, "an answer to the bad obstacle")) {
+    if (await waitFor(page, () => (window.dashboard.lastMessage || "").length > 0, null, 45000, "an answer to the bad obstacle")) {
       result.rejection = await page.$eval("#message", (e) => e.textContent);
       if (!/radius/.test(result.rejection)) failures.push(`refused obstacle shows no reason: ${result.rejection}`);
     }
@@ -140,7 +140,8 @@ async function freeSpot(page, clearance, avoidSegment) {
     await page.$eval("#radius", (e) => { e.value = "0.4"; });
     await page.evaluate(() => { window.dashboard.lastMessage = ""; });
     await clickWorld(page, obstacle.x, obstacle.y);
-    await waitFor(page, () => (window.dashboard.lastMessage || "").startsWith("applied"), null, 20000, "the obstacle to be applied");
+    if (!await waitFor(page, () => (window.dashboard.lastMessage || "").startsWith("applied"), null, 45000, "the obstacle to be applied"))
+      failures.push(`the page says: ${await page.evaluate(() => window.dashboard.lastMessage)}`);
     const mission = await page.evaluate(async () => (await fetch("/api/mission")).json());
     result.obstacles = mission.obstacles;
     if (!mission.obstacles.some((o) => Math.hypot(o.x - obstacle.x, o.y - obstacle.y) < 0.1 && Math.abs(o.radius - 0.4) < 1e-9))

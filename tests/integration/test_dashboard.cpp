@@ -77,6 +77,20 @@ TEST(Dashboard, ServesALiveSwarmAndValidatesEveryChangeLikeTheCli) {
   ASSERT_FALSE(s.is_null());
   EXPECT_GE(s["health"].size(), 3u);
 
+  // The stream the page reads: Server-Sent Events, each one a whole state.
+  {
+    std::string buffer;
+    std::vector<json> events;
+    http.Get("/api/stream", [&](const char* data, std::size_t length) {
+      buffer.append(data, length);
+      for (std::size_t end; (end = buffer.find("\n\n")) != std::string::npos; buffer.erase(0, end + 2))
+        if (buffer.rfind("data: ", 0) == 0) events.push_back(json::parse(buffer.substr(6, end - 6), nullptr, false));
+      return events.size() < 3;  // false ends the request
+    });
+    ASSERT_EQ(events.size(), 3u);
+    for (const auto& e : events) EXPECT_EQ(e["vehicles"].size(), 3u) << e.dump().substr(0, 200);
+  }
+
   // Bad bodies: 400 with a message, nothing published.
   const json before = json::parse(http.Get("/api/mission")->body);
   const std::vector<std::pair<std::string, std::string>> bad = {
