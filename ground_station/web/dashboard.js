@@ -32,6 +32,7 @@ let lastTime = null, lastEvent = 0, eventsBusy = false;
 let rateCount = 0, rateSince = performance.now();
 let drag = null;             // {id, radius, x, y, moved}
 let hovering = false;        // the pointer is on the map
+let lastHealth = 0;          // when the health table was last rebuilt (ms)
 
 // ---- view: world metres <-> canvas pixels ----------------------------------
 function canvasSize(c) {
@@ -223,7 +224,10 @@ function updatePanels(s) {
   for (const el of document.querySelectorAll("#controls input, #controls select, #controls button")) el.disabled = !enabled;
   $("readonly").hidden = enabled;
   $("readonly").textContent = enabled ? "" : `Controls disabled: ${s.controls.reason}`;
-  // health
+  // health: rebuilding 100 rows is the costliest part of a frame; twice a second is enough to read
+  const now = performance.now();
+  if (now - lastHealth < 500) return;
+  lastHealth = now;
   const modes = new Map(s.vehicles.map((q) => [q.id, q.mode]));
   const rows = [];
   for (const a of s.health) {
