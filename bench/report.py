@@ -699,7 +699,7 @@ def main():
         return "fifo_sim_above" if r.get("simflags", r.get("rtflags", "")) != r.get("rtflags", "") else "fifo"
     for variant, key in (("plain", "plain"), ("SCHED_FIFO 10 (--rt-priority 10 --lock-memory)", "fifo"),
                          ("SCHED_FIFO 10, the 10 agents in one process", "fifo_batched"),
-                         ("SCHED_FIFO 10, sim_world at 11 (run_swarm.sh --rt-priority 10)", "fifo_sim_above")):
+                         ("SCHED_FIFO 10, sim_world at 11", "fifo_sim_above")):
         rows, _ = realtime_section([r for r in runs if r["section"] == "realtime_hog" and variant_of(r) == key])
         for row in rows:
             row["variant"] = variant

@@ -272,7 +272,7 @@ fi
 launch_realtime() {
   local name="$1" per="$2" duration="$3" domain="$4" label="$5" status_every="${6:-1}" prefix="${7:-}" section="${8:-realtime}"
   local rtflags="${9:-}"  # e.g. --rt-priority 10 --lock-memory, for sim_world and the agents
-  local simflags="${10:-$rtflags}"  # sim_world's own, if it differs (the launcher's --rt-priority: one above)
+  local simflags="${10:-$rtflags}"  # sim_world's own, if it differs (e.g. one priority above the agents)
   local dir="$WORK/$section/$label" scen="$SCEN/$name.yaml"
   rm -rf "$dir"; mkdir -p "$dir"
   cp "$scen" "$dir/scenario.yaml"
@@ -329,7 +329,7 @@ fi
 # priority 10 for sim_world and the agents (--rt-priority 10 --lock-memory; the
 # recorder stays SCHED_OTHER), and SCHED_FIFO with the ten agents in one
 # process (4 processes at one priority instead of 12), and sim_world one priority
-# above the agents (deploy/run_swarm.sh --rt-priority 10), interleaved per repeat.
+# above the agents, interleaved per repeat.
 if want hog; then
   if command -v stress-ng > /dev/null && chrt -f 10 true 2> /dev/null; then
     log "realtime N = 10 under stress-ng --cpu 2, plain, --rt-priority 10 --lock-memory, and that with the agents in one process ($REPEATS runs each)"

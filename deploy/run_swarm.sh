@@ -33,9 +33,8 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
                               an empty or missing DIR (or one missing a participant of the scenario)
                               is first filled by deploy/make_pki.sh SCENARIO DIR (keys kept)
   --security-level encrypt|sign  what make_pki.sh makes a new DIR with (default encrypt)
-  --rt-priority N             SCHED_FIFO: the agents at priority N, sim_world at N + 1 (1..98), so the
-                              simulator's tick never waits behind an agent; the recorder stays normal
-                              (needs root, CAP_SYS_NICE or an rtprio limit; docs/performance.md)
+  --rt-priority N             SCHED_FIFO at priority N (1..99) for sim_world and the agents; the recorder
+                              stays normal (needs root, CAP_SYS_NICE or an rtprio limit; docs/performance.md)
   --lock-memory               sim_world and the agents lock their memory (mlockall)
   --dashboard PORT            also serve the live dashboard (ground_station serve, docs/dashboard.md)
                               on http://127.0.0.1:PORT/ for the run (0: any free port)
@@ -96,10 +95,11 @@ case "$FAULT_LAYER" in sim|wire) ;; *) die "--fault-layer must be sim or wire";;
 [ -n "$STATUS_EVERY" ] || { [ "$CLOCK" = lockstep ] && STATUS_EVERY=10 || STATUS_EVERY=1; }
 [[ "$STATUS_EVERY" =~ ^[0-9]+$ ]] || die "--status-every must be a whole number >= 0"
 [ -z "$DASHBOARD" ] || [[ "$DASHBOARD" =~ ^[0-9]+$ && "$DASHBOARD" -le 65535 ]] || die "--dashboard must be a TCP port 0..65535"
-[ -z "$RT_PRIORITY" ] || { [[ "$RT_PRIORITY" =~ ^[1-9][0-9]?$ ]] && [ "$RT_PRIORITY" -le 98 ]; } ||
-  die "--rt-priority must be 1..98 (sim_world runs one above the agents)"
+[ -z "$RT_PRIORITY" ] || [[ "$RT_PRIORITY" =~ ^[1-9][0-9]?$ ]] || die "--rt-priority must be 1..99"
+# One priority for all: sim_world one above the agents was measured no better
+# (docs/performance.md, realtime under a CPU hog).
 SIM_RT=("${LOCK_MEMORY[@]}"); AGENT_RT=("${LOCK_MEMORY[@]}")
-[ -n "$RT_PRIORITY" ] && SIM_RT+=(--rt-priority $((RT_PRIORITY + 1))) && AGENT_RT+=(--rt-priority "$RT_PRIORITY")
+[ -n "$RT_PRIORITY" ] && SIM_RT+=(--rt-priority "$RT_PRIORITY") && AGENT_RT+=(--rt-priority "$RT_PRIORITY")
 require_exes sim_world/sim_world agents/agent ground_station/ground_station
 
 # Vehicle ids and duration from the simulator, which parses and validates the

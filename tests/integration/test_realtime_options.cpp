@@ -127,9 +127,9 @@ std::vector<pid_t> processes_with(const std::vector<std::string>& words) {
   return found;
 }
 
-// deploy/run_swarm.sh --rt-priority N: the agents at N, sim_world one above
-// (its tick never waits behind an agent), the recorder left SCHED_OTHER.
-TEST(RealtimeOptions, LauncherRunsTheSimulatorOnePriorityAboveTheAgents) {
+// deploy/run_swarm.sh --rt-priority N: sim_world and the agents at N, every
+// thread; the recorder left SCHED_OTHER.
+TEST(RealtimeOptions, LauncherRunsSimulatorAndAgentsUnderFifoAndTheRecorderNot) {
   if (!may_use_fifo()) GTEST_SKIP() << "this test process may not use SCHED_FIFO (needs root or CAP_SYS_NICE)";
   const std::string dir = scratch_dir("launcher_rt_priority");
   Process launcher({"/bin/bash", source_dir() + "/deploy/run_swarm.sh", scenario("paper_delta.yaml"), "--clock", "realtime",
@@ -150,7 +150,7 @@ TEST(RealtimeOptions, LauncherRunsTheSimulatorOnePriorityAboveTheAgents) {
   ASSERT_EQ(sims.size(), 1u);
   ASSERT_EQ(agents.size(), 3u);
   ASSERT_EQ(recorders.size(), 1u);
-  EXPECT_EQ(policy_of(sims[0]), (std::set<std::pair<int, int>>{{7, SCHED_FIFO}})) << "sim_world, every thread";
+  EXPECT_EQ(policy_of(sims[0]), (std::set<std::pair<int, int>>{{6, SCHED_FIFO}})) << "sim_world, every thread";
   for (pid_t a : agents) EXPECT_EQ(policy_of(a), (std::set<std::pair<int, int>>{{6, SCHED_FIFO}})) << "agent " << a;
   EXPECT_EQ(policy_of(recorders[0]), (std::set<std::pair<int, int>>{{0, SCHED_OTHER}})) << "the recorder";
   launcher.signal(SIGINT);
