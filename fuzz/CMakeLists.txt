@@ -8,6 +8,7 @@
 # Targets:
 #   fuzz_scenario       parse_scenario on arbitrary bytes (fuzz_scenario.cpp)
 #   fuzz_samples        CDR payloads through SafePubSubType + dds::check_sample (fuzz_samples.cpp)
+#   fuzz_dashboard_requests  the dashboard's POST bodies through injection_words (fuzz_dashboard_requests.cpp)
 #   make_sample_corpus  writes fuzz/corpus/samples/ (not instrumented)
 # The core and dds sources are compiled again here with the sanitizers; the
 # list mirrors core/CMakeLists.txt and dds/CMakeLists.txt (only what the two
@@ -59,13 +60,16 @@ target_include_directories(fuzz_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generate
 target_compile_options(fuzz_msgs PRIVATE ${INSTRUMENT})
 target_link_libraries(fuzz_msgs PUBLIC fuzz_core fastrtps fastcdr)
 
-foreach(target fuzz_scenario fuzz_samples)
+find_package(nlohmann_json 3 REQUIRED)
+foreach(target fuzz_scenario fuzz_samples fuzz_dashboard_requests)
   add_executable(${target} ${target}.cpp)
   target_compile_options(${target} PRIVATE ${INSTRUMENT})
   target_link_options(${target} PRIVATE ${SANITIZE} -fsanitize=fuzzer)
 endforeach()
 target_link_libraries(fuzz_scenario PRIVATE fuzz_core)
 target_link_libraries(fuzz_samples PRIVATE fuzz_msgs)
+target_sources(fuzz_dashboard_requests PRIVATE ${SWARM_ROOT}/ground_station/dashboard_model.cpp)
+target_link_libraries(fuzz_dashboard_requests PRIVATE fuzz_core nlohmann_json::nlohmann_json)
 
 add_executable(make_sample_corpus make_sample_corpus.cpp ${GEN_SOURCES})
 target_include_directories(make_sample_corpus PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

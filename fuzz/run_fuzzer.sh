@@ -11,12 +11,13 @@
 # finding (libFuzzer prints the input and the stack), or bad usage (2).
 set -uo pipefail
 
-[ $# -ge 3 ] || { echo "usage: $0 BUILD_DIR fuzz_scenario|fuzz_samples SECONDS [libFuzzer flags]" >&2; exit 2; }
+[ $# -ge 3 ] || { echo "usage: $0 BUILD_DIR fuzz_scenario|fuzz_samples|fuzz_dashboard_requests SECONDS [libFuzzer flags]" >&2; exit 2; }
 BUILD="$1"; TARGET="$2"; SECONDS_="$3"; shift 3
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 case "$TARGET" in
   fuzz_scenario) SEEDS="$ROOT/corpus/scenario";;
   fuzz_samples) SEEDS="$ROOT/corpus/samples";;
+  fuzz_dashboard_requests) SEEDS="$ROOT/corpus/dashboard";;
   *) echo "run_fuzzer: unknown target '$TARGET'" >&2; exit 2;;
 esac
 [ -x "$BUILD/$TARGET" ] || { echo "run_fuzzer: $BUILD/$TARGET not built" >&2; exit 2; }

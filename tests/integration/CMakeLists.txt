@@ -46,7 +46,7 @@ if(SWARM_FUZZ_CXX)
   add_test(NAME fuzz_build COMMAND bash -c
     "'${CMAKE_COMMAND}' -S '${PROJECT_SOURCE_DIR}/fuzz' -B '${SWARM_FUZZ_BUILD}' -DCMAKE_CXX_COMPILER='${SWARM_FUZZ_CXX}' > /dev/null && '${CMAKE_COMMAND}' --build '${SWARM_FUZZ_BUILD}' -j2")
   set_tests_properties(fuzz_build PROPERTIES LABELS fuzz FIXTURES_SETUP swarm_fuzz_targets TIMEOUT 900)
-  foreach(target fuzz_scenario fuzz_samples)
+  foreach(target fuzz_scenario fuzz_samples fuzz_dashboard_requests)
     add_test(NAME ${target} COMMAND ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.sh ${SWARM_FUZZ_BUILD} ${target} 20)
     set_tests_properties(${target} PROPERTIES LABELS fuzz FIXTURES_REQUIRED swarm_fuzz_targets TIMEOUT 120)
   endforeach()
