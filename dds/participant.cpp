@@ -57,6 +57,16 @@ Locator_t udp_locator(const std::string& address, std::uint16_t port = 0) {
   return locator;
 }
 
+// The wire format of idl/swarm.idl: XCDR1 only, stated in discovery rather than
+// left to each side's default. Fast DDS 2.9 writes XCDR1 (plain CDR) for the
+// @final types and cannot decode XCDR2. Stated explicitly, a peer that offers
+// only XCDR2 (e.g. a Cyclone DDS writer of appendable types) is refused at
+// matching (incompatible QoS, DataRepresentation) instead of sending samples
+// every reader would drop; the XML profiles cannot set this policy in 2.9.
+void pin_representation(fdds::DataRepresentationQosPolicy& policy) {
+  policy.m_value.assign(1, fdds::XCDR_DATA_REPRESENTATION);
+}
+
 }  // namespace
 
 Transport parse_transport(const std::string& t) {
@@ -102,6 +112,21 @@ std::pair<std::string, std::uint16_t> parse_server_address(const std::string& te
   return {address, static_cast<std::uint16_t>(std::stoi(port))};
 }
 
+std::string dds_topic_name(const std::string& idl_topic, bool ros2_names) {
+  // ROS 2 prefixes the DDS topic of a ROS topic /a/b with "rt/" (topics; "rq/"
+  // and "rr/" are services): swarm/state is /swarm/state to ROS 2.
+  return ros2_names ? "rt/" + idl_topic : idl_topic;
+}
+
+std::string dds_type_name(const std::string& idl_type, bool ros2_names) {
+  if (!ros2_names) return idl_type;
+  // rosidl: message <Type> of package swarm_msgs is the DDS type
+  // swarm_msgs::msg::dds_::<Type>_ (the contract version is not in ROS 2's
+  // name; the package's version is, docs/interop.md).
+  const auto colon = idl_type.rfind(':');
+  return "swarm_msgs::msg::dds_::" + (colon == std::string::npos ? idl_type : idl_type.substr(colon + 1)) + "_";
+}
+
 ReturnCode Participant::ReturnOk() { return ReturnCode::RETCODE_OK; }
 
 // The participant's listener. Records each remote writer's partitions (so a
@@ -135,6 +160,8 @@ class Participant::Directory : public fdds::DomainParticipantListener {
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   if (options_.domain_id < 0 || options_.domain_id > 232)
     throw DdsError("DDS domain id " + std::to_string(options_.domain_id) + " is out of range 0..232");
+  if (options_.ros2_names && !options_.security_dir.empty())
+    throw DdsError("ROS 2 names and DDS Security do not go together: the permission documents grant the swarm/... topics");
   load_profiles_once();
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name(options_.name);
@@ -233,7 +260,7 @@ Participant::~Participant() {
 }
 
 fdds::Topic* Participant::create_topic_locked(const std::string& name, const std::string& type_name) {
-  fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* t = participant_->create_topic(dds_topic_name(name, options_.ros2_names), type_name, fdds::TOPIC_QOS_DEFAULT);
   if (!t) throw DdsError("cannot create topic " + name);
   topics_[name] = t;
   return t;
@@ -275,6 +302,7 @@ fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::stri
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK)
     throw DdsError("unknown DataWriter QoS profile " + profile);
   qos.data_sharing().off();  // why: the transport comment in the constructor
+  pin_representation(qos.representation());
   fdds::DataWriter* w = publisher_for(partition)->create_datawriter(topic, qos, listener);
   if (!w && secured())
     throw DdsError("not permitted to publish " + topic->get_name() + (partition.empty() ? "" : " in partition " + partition) +
@@ -289,6 +317,7 @@ fdds::DataReader* Participant::create_reader(fdds::Topic* topic, const std::stri
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK)
     throw DdsError("unknown DataReader QoS profile " + profile);
   qos.data_sharing().off();  // why: the transport comment in the constructor
+  pin_representation(qos.type_consistency().representation);
   fdds::DataReader* r = subscriber_for(partition)->create_datareader(topic, qos, listener);
   if (!r && secured())
     throw DdsError("not permitted to subscribe to " + topic->get_name() + (partition.empty() ? "" : " in partition " + partition) +

@@ -74,7 +74,19 @@ struct ParticipantOptions {
   // DIR/<name>, dds/security.hpp); empty: no security. Checked before the
   // participant is created (SecurityError naming the bad file).
   std::string security_dir;
+  // ROS 2's naming (--ros2-names, docs/interop.md): topic "rt/" + the IDL's
+  // name, type swarm_msgs::msg::dds_::<Type>_ (the DDS names ROS 2 gives the
+  // types of the swarm_msgs package, idl/ros2/swarm_msgs), so ROS 2 tools see
+  // the swarm without a bridge. Every process of a swarm must agree (the names
+  // differ, nothing matches otherwise). Not with security_dir: the permission
+  // documents grant the swarm/... topic names.
+  bool ros2_names = false;
 };
+
+// The DDS names a process uses for a topic of idl/swarm.idl and for a type
+// (a fastddsgen name, e.g. swarm::msg::v1::SwarmState) under either naming.
+std::string dds_topic_name(const std::string& idl_topic, bool ros2_names);
+std::string dds_type_name(const std::string& idl_type, bool ros2_names);
 
 // The SWARM_* environment variables are read by process/process_support.hpp.
 
@@ -85,7 +97,8 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  // Registers the type on first use. PubSubType is a fastddsgen *PubSubType;
+  // The topic of idl/swarm.idl named `name` (its kTopic* constant; under
+  // ros2_names it is created as "rt/" + name). Registers the type on first use. PubSubType is a fastddsgen *PubSubType;
   // it is registered wrapped in SafePubSubType (dds/safe_type.hpp) so that a
   // malformed sample from a peer is refused instead of terminating the process.
   template <typename PubSubType>
@@ -93,7 +106,9 @@ class Participant {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    fdds::TypeSupport type(new SafePubSubType<PubSubType>());
+    auto* safe = new SafePubSubType<PubSubType>();
+    safe->setName(dds_type_name(safe->getName(), options_.ros2_names).c_str());
+    fdds::TypeSupport type(safe);
     if (type.register_type(participant_) != ReturnOk()) throw DdsError("cannot register type " + type.get_type_name());
     return create_topic_locked(name, type.get_type_name());
   }

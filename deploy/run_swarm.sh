@@ -39,6 +39,9 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
   --dashboard PORT            also serve the live dashboard (ground_station serve, docs/dashboard.md)
                               on http://127.0.0.1:PORT/ for the run (0: any free port)
   --dashboard-bind ADDR       the dashboard's address (default 127.0.0.1; 0.0.0.0: every interface, warned)
+  --ros2-names                ROS 2 topic and type names on every process (rt/swarm/state,
+                              swarm_msgs::msg::dds_::SwarmState_; or SWARM_ROS2_NAMES=1): ROS 2 tools
+                              see the swarm (docs/interop.md); not with --security
   --quiet                     no live lines
   -h, --help                  this text
 
@@ -64,7 +67,7 @@ for arg in "$@"; do
 done
 CLOCK=lockstep; DURATION=""; UNTIL=""; DOMAIN="${SWARM_DOMAIN:-0}"; TRANSPORT="${SWARM_TRANSPORT:-local}"
 PER_PROC=1; STATUS_EVERY=""; STATE_FAULTS=""; COMMAND_FAULTS=""; FAULT_LAYER=""; OUT="runs"; RUN_DIR=""; QUIET=""
-SECURITY=""; SECURITY_LEVEL=encrypt; DASHBOARD=""; DASHBOARD_BIND=127.0.0.1; RT_PRIORITY=""; LOCK_MEMORY=()
+SECURITY=""; SECURITY_LEVEL=encrypt; DASHBOARD=""; DASHBOARD_BIND=127.0.0.1; RT_PRIORITY=""; LOCK_MEMORY=(); ROS2_NAMES=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --until-settled) UNTIL="--until-settled"; shift;;
@@ -80,6 +83,7 @@ while [ $# -gt 0 ]; do
     --rt-priority) need_value "$@"; RT_PRIORITY="$2"; shift 2;;
     --lock-memory) LOCK_MEMORY=(--lock-memory); shift;;
     --dashboard-bind) need_value "$@"; DASHBOARD_BIND="$2"; shift 2;;
+    --ros2-names) ROS2_NAMES=(--ros2-names); shift;;
     -h|--help) usage; exit 0;;
     *) launcher_option "$@"  # --clock --duration --domain --out --run-dir --build-dir --quiet (lib.sh)
        [ "$OPT_SHIFT" -gt 0 ] || die "unknown option '$1' (see --help)"
@@ -114,7 +118,8 @@ NAME="$(basename "$SCENARIO" .yaml)"
 mkdir -p "$RUN_DIR" || die "cannot create $RUN_DIR"
 cp "$SCENARIO" "$RUN_DIR/scenario.yaml"
 
-COMMON=(--domain "$DOMAIN" --transport "$TRANSPORT")
+COMMON=(--domain "$DOMAIN" --transport "$TRANSPORT" "${ROS2_NAMES[@]}")
+[ -n "$SECURITY" ] && [ ${#ROS2_NAMES[@]} -gt 0 ] && die "--ros2-names with --security: not supported (the permission documents name the swarm/... topics; docs/interop.md)"
 
 # DDS Security: one credentials folder per process (an agent process hosts one
 # vehicle: its credentials may command that vehicle only).

@@ -14,6 +14,7 @@ PACKAGES=(
   clang-14 libclang-rt-14-dev
   libcpp-httplib-dev                 # ground_station serve (docs/dashboard.md)
   chromium nodejs                    # the browser tests (label browser; deploy/setup_browser.sh)
+  cyclonedds-dev cyclonedds-tools   # the interop tier: a Cyclone DDS peer, idlc (docs/interop.md)
 )
 # npm: Debian's package, unless a node that brings its own npm is installed
 # (NodeSource's nodejs conflicts with Debian's npm).

@@ -31,7 +31,7 @@ find_package(fastrtps 2.9 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 # Message types, generated into this build tree.
-set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/swarm_msgs)
+set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/fastddsgen)  # as idl/CMakeLists.txt
 set(GEN_SOURCES ${GEN_DIR}/swarm.cxx ${GEN_DIR}/swarmPubSubTypes.cxx)
 add_custom_command(
   OUTPUT ${GEN_SOURCES} ${GEN_DIR}/swarm.h ${GEN_DIR}/swarmPubSubTypes.h
@@ -56,7 +56,7 @@ target_compile_options(fuzz_core PRIVATE ${INSTRUMENT})
 target_link_libraries(fuzz_core PUBLIC Eigen3::Eigen yaml-cpp)
 
 add_library(fuzz_msgs STATIC ${GEN_SOURCES} ${SWARM_ROOT}/dds/translators.cpp)
-target_include_directories(fuzz_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated ${SWARM_ROOT}/idl/include ${SWARM_ROOT})
+target_include_directories(fuzz_msgs PUBLIC ${SWARM_ROOT}/idl/include ${CMAKE_CURRENT_BINARY_DIR}/generated ${SWARM_ROOT})
 target_compile_options(fuzz_msgs PRIVATE ${INSTRUMENT})
 target_link_libraries(fuzz_msgs PUBLIC fuzz_core fastrtps fastcdr)
 
@@ -72,5 +72,5 @@ target_sources(fuzz_dashboard_requests PRIVATE ${SWARM_ROOT}/ground_station/dash
 target_link_libraries(fuzz_dashboard_requests PRIVATE fuzz_core nlohmann_json::nlohmann_json)
 
 add_executable(make_sample_corpus make_sample_corpus.cpp ${GEN_SOURCES})
-target_include_directories(make_sample_corpus PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(make_sample_corpus PRIVATE ${SWARM_ROOT}/idl/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(make_sample_corpus PRIVATE fastrtps fastcdr)

@@ -4,7 +4,10 @@
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 set(SWARM_IDL ${CMAKE_CURRENT_SOURCE_DIR}/swarm.idl)
-set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/swarm_msgs)
+# The generated code goes to generated/fastddsgen/; what the code includes is
+# swarm_msgs/swarm.h and swarm_msgs/swarmPubSubTypes.h (idl/include), which add
+# the versioned module's names to swarm::msg (see those headers).
+set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated/fastddsgen)
 set(GEN_SOURCES
   ${GEN_DIR}/swarm.cxx ${GEN_DIR}/swarm.h
   ${GEN_DIR}/swarmPubSubTypes.cxx ${GEN_DIR}/swarmPubSubTypes.h)
@@ -29,6 +32,8 @@ add_custom_command(
 
 add_library(swarm_msgs STATIC ${GEN_SOURCES} ${QOS_CPP} topics.cpp)
 add_library(swarm::msgs ALIAS swarm_msgs)
-target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# idl/include first: a build tree made before the versioned module still holds
+# generated/swarm_msgs/, which must not shadow the headers of idl/include.
+target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(swarm_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(swarm_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -53,6 +53,9 @@ void add_common_flags(CLI::App& app, CommonFlags& f) {
                  "DDS Security: this process's credentials folder, DIR/<name> of deploy/make_pki.sh (sim_world, "
                  "ground_station, observer, agent_<id>); authenticated, access-controlled, encrypted (env SWARM_SECURITY; "
                  "docs/security.md)");
+  app.add_flag("--ros2-names", f.ros2_names,
+               "ROS 2 topic and type names (rt/swarm/state, swarm_msgs::msg::dds_::SwarmState_) so ROS 2 tools see the "
+               "swarm; every process of a swarm must use it; not with --security (env SWARM_ROS2_NAMES=1; docs/interop.md)");
   app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
 }
@@ -169,6 +172,11 @@ dds::ParticipantOptions participant_options(const CommonFlags& f, const std::str
   if (!f.peers.empty()) o.peers = parse_peers(f.peers, "--peers");
   if (!f.discovery_servers.empty()) o.discovery_servers = parse_discovery_servers(f.discovery_servers, "--discovery-server");
   if (!f.faults.empty()) o.faults = faults_of(f.faults, "--faults");
+  if (const auto r = value("SWARM_ROS2_NAMES")) {
+    if (*r != "0" && *r != "1") throw UsageError(quoted("SWARM_ROS2_NAMES", *r) + ": 1 (ROS 2 names) or 0 (the IDL's names)");
+    o.ros2_names = *r == "1";
+  }
+  if (f.ros2_names) o.ros2_names = true;
   if (const auto sec = value("SWARM_SECURITY")) o.security_dir = *sec;
   if (!f.security.empty()) o.security_dir = f.security;
   if (!o.security_dir.empty()) {
@@ -178,6 +186,9 @@ dds::ParticipantOptions participant_options(const CommonFlags& f, const std::str
       throw UsageError(std::string(f.security.empty() ? "SWARM_SECURITY" : "--security") + ": " + e.what());
     }
   }
+  if (o.ros2_names && !o.security_dir.empty())
+    throw UsageError("--ros2-names (or SWARM_ROS2_NAMES=1) with --security (or SWARM_SECURITY): not supported, the "
+                     "permission documents grant the swarm/... topic names, not ROS 2's rt/swarm/... (docs/interop.md)");
   // A discovery server means another network: lan unless a transport was chosen.
   const bool transport_chosen = !f.transport.empty() || value("SWARM_TRANSPORT");
   if (!o.discovery_servers.empty() && !transport_chosen) o.transport = dds::Transport::kLan;

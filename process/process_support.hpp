@@ -45,6 +45,7 @@ struct CommonFlags {
   std::string discovery_servers;  // comma-separated ADDRESS:PORT; empty: SWARM_DISCOVERY_SERVER
   std::string faults;         // FaultConfig text; empty: SWARM_FAULTS
   std::string security;       // DDS Security credentials folder; empty: SWARM_SECURITY (docs/security.md)
+  bool ros2_names = false;    // ROS 2 topic and type names (or SWARM_ROS2_NAMES=1; docs/interop.md)
   std::string log_level = "info";
 };
 
@@ -55,13 +56,14 @@ using Environment = std::function<const char*(const char* name)>;
 const char* system_environment(const char* name);
 
 // The environment first (SWARM_DOMAIN, SWARM_TRANSPORT, SWARM_PEERS,
-// SWARM_DISCOVERY_SERVER, SWARM_FAULTS, SWARM_SECURITY), then the flags given
+// SWARM_DISCOVERY_SERVER, SWARM_FAULTS, SWARM_SECURITY, SWARM_ROS2_NAMES: 0 or 1), then the flags given
 // on the command line. A security folder is checked here (dds::check_credentials:
 // a bad one is a UsageError naming the file); --transport lan without one logs
 // a warning, since anyone on the network could then command the swarm. Every value is parsed strictly (SWARM_DOMAIN=abc is an error, never
 // domain 0); a bad one throws UsageError naming the variable or flag. A
 // discovery server means another network: transport lan unless one was
-// chosen, and any other chosen transport is a UsageError.
+// chosen, and any other chosen transport is a UsageError. ROS 2 names with
+// security are a UsageError (the permission documents name the swarm/... topics).
 dds::ParticipantOptions participant_options(const CommonFlags& flags, const std::string& participant_name,
                                             const Environment& environment = system_environment);
 

@@ -185,6 +185,27 @@ TEST(BadInput, ParticipantOptionsFromEnvironment) {
   env.erase("SWARM_PEERS");
 }
 
+// Issue 15: SWARM_ROS2_NAMES is 0 or 1, nothing else; the flag sets it too.
+TEST(BadInput, Ros2NamesFromEnvironmentAndFlag) {
+  std::map<std::string, std::string> env;
+  auto lookup = [&env](const char* name) -> const char* {
+    const auto it = env.find(name);
+    return it == env.end() ? nullptr : it->second.c_str();
+  };
+  EXPECT_FALSE(process::participant_options({}, "t", lookup).ros2_names);
+  env["SWARM_ROS2_NAMES"] = "1";
+  EXPECT_TRUE(process::participant_options({}, "t", lookup).ros2_names);
+  env["SWARM_ROS2_NAMES"] = "0";
+  EXPECT_FALSE(process::participant_options({}, "t", lookup).ros2_names);
+  process::CommonFlags flags;
+  flags.ros2_names = true;
+  EXPECT_TRUE(process::participant_options(flags, "t", lookup).ros2_names);
+  for (const char* bad : {"yes", "true", "2", " 1"}) {
+    env["SWARM_ROS2_NAMES"] = bad;
+    EXPECT_THROW(process::participant_options({}, "t", lookup), process::UsageError) << bad;
+  }
+}
+
 TEST(BadInput, DiscoveryServerFromEnvironmentAndFlag) {
   std::map<std::string, std::string> env{{"SWARM_DISCOVERY_SERVER", "127.0.0.1:11811,localhost:11812"}};
   auto lookup = [&env](const char* name) -> const char* {

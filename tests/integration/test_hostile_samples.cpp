@@ -166,9 +166,10 @@ TEST(HostileSamples, MissionListenerSurvivesMalformedGoalsAndTakesTheNextValidOn
 
   options.name = "attacker";
   Participant attacker(options);
-  eprosima::fastdds::dds::TypeSupport raw(new RawType("swarm::msg::Goal"));
+  const std::string goal_type = msg::GoalPubSubType().getName();  // the versioned name, swarm::msg::v1::Goal
+  eprosima::fastdds::dds::TypeSupport raw(new RawType(goal_type.c_str()));
   ASSERT_EQ(raw.register_type(attacker.raw()), ReturnCode::RETCODE_OK);
-  auto* topic = attacker.raw()->create_topic(msg::kTopicGoal, "swarm::msg::Goal", eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+  auto* topic = attacker.raw()->create_topic(msg::kTopicGoal, goal_type, eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
   ASSERT_NE(topic, nullptr);
   auto* writer = attacker.create_writer(topic, msg::kQosMissionWriter);
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
