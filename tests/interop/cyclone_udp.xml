@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  Cyclone DDS joining a swarm that runs with --transport udp (or local, whose
-  UDP side is the same): every swarm process uses UDP on 127.0.0.1 only and
+  Cyclone DDS joining a swarm that runs with --transport udp or local (the
+  same wire): every swarm process uses UDP on 127.0.0.1 only and
   discovers by unicast, sending its participant announcements to the ports
   of participant indices 0..119 on 127.0.0.1 (7400 + 250 d + 10 + 2 i).
   So: the loopback interface, no multicast, peer 127.0.0.1, and a
