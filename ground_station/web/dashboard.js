@@ -122,40 +122,66 @@ function drawArena(s) {
     actx.beginPath(); actx.arc(g.x, g.y, 11, 0, 2 * Math.PI); actx.stroke(); actx.lineWidth = 1;
     actx.fillStyle = "#8250df"; actx.fillText("goal", g.x + 13, g.y - 6);
   }
-  // trails
+  // trails: one path for all of them (one stroke, not one per vehicle)
   actx.strokeStyle = "rgba(31,111,235,0.25)";
+  actx.beginPath();
   for (const [, pts] of trails) {
     if (pts.length < 2) continue;
-    actx.beginPath();
     let p = worldToScreen(pts[0][0], pts[0][1]); actx.moveTo(p.x, p.y);
     for (let i = 1; i < pts.length; ++i) { p = worldToScreen(pts[i][0], pts[i][1]); actx.lineTo(p.x, p.y); }
-    actx.stroke();
   }
-  // formation edges, coloured by |L_ijd - L_ij|
+  actx.stroke();
+  // formation edges, coloured by |L_ijd - L_ij|: one path per colour step
+  // (10 steps from the tolerance to 0.5 m), not one stroke per edge
   const pos = new Map(s.vehicles.map((q) => [q.id, q.position]));
   actx.lineWidth = s.vehicles.length > 30 ? 1 : 2;
+  const buckets = new Map();
   for (const [i, j, , err] of s.errors.pairs) {
     const a = pos.get(i), b = pos.get(j);
     if (!a || !b) continue;
-    const pa = worldToScreen(a[0], a[1]), pb = worldToScreen(b[0], b[1]);
-    actx.strokeStyle = edgeColour(err); actx.beginPath(); actx.moveTo(pa.x, pa.y); actx.lineTo(pb.x, pb.y); actx.stroke();
+    const step = Math.abs(err) <= tolerance ? -1 : Math.min(10, Math.round(10 * (Math.abs(err) - tolerance) / (0.5 - tolerance)));
+    if (!buckets.has(step)) buckets.set(step, []);
+    buckets.get(step).push(a, b);
+  }
+  for (const [step, ends] of buckets) {
+    actx.strokeStyle = step < 0 ? edgeColour(0) : edgeColour(tolerance + step / 10 * (0.5 - tolerance) + 1e-9);
+    actx.beginPath();
+    for (let k = 0; k < ends.length; k += 2) {
+      const pa = worldToScreen(ends[k][0], ends[k][1]), pb = worldToScreen(ends[k + 1][0], ends[k + 1][1]);
+      actx.moveTo(pa.x, pa.y); actx.lineTo(pb.x, pb.y);
+    }
+    actx.stroke();
   }
   actx.lineWidth = 1;
   // vehicles: body, heading (yaw), id
   const r = Math.max(3, Math.min(9, 0.18 * v.scale)), labels = s.vehicles.length <= 30 || v.scale > 30;
   const leader = m ? m.formation.leader : 0;
   dashboard.drawn = [];
+  const byMode = new Map();
   for (const q of s.vehicles) {
     const p = worldToScreen(q.position[0], q.position[1]);
     dashboard.drawn.push({ id: q.id, x: p.x, y: p.y });
-    actx.fillStyle = MODE_COLOUR[q.mode] || "#000";
-    actx.beginPath(); actx.arc(p.x, p.y, r, 0, 2 * Math.PI); actx.fill();
-    if (q.id === leader) { actx.strokeStyle = "#8250df"; actx.lineWidth = 2; actx.beginPath(); actx.arc(p.x, p.y, r + 3, 0, 2 * Math.PI); actx.stroke(); actx.lineWidth = 1; }
-    const yaw = q.yaw || 0;
-    actx.strokeStyle = "#1d232a"; actx.beginPath(); actx.moveTo(p.x, p.y);
-    actx.lineTo(p.x + Math.cos(yaw) * (r + 7), p.y - Math.sin(yaw) * (r + 7)); actx.stroke();
-    if (labels) { actx.fillStyle = "#1d232a"; actx.fillText(String(q.id), p.x + r + 2, p.y - r); }
+    if (!byMode.has(q.mode)) byMode.set(q.mode, []);
+    byMode.get(q.mode).push(p);
   }
+  for (const [mode, pts] of byMode) {  // bodies: one fill per mode
+    actx.fillStyle = MODE_COLOUR[mode] || "#000";
+    actx.beginPath();
+    for (const p of pts) { actx.moveTo(p.x + r, p.y); actx.arc(p.x, p.y, r, 0, 2 * Math.PI); }
+    actx.fill();
+  }
+  actx.strokeStyle = "#1d232a"; actx.beginPath();  // headings (yaw): one stroke
+  s.vehicles.forEach((q, k) => {
+    const p = dashboard.drawn[k], yaw = q.yaw || 0;
+    actx.moveTo(p.x, p.y); actx.lineTo(p.x + Math.cos(yaw) * (r + 7), p.y - Math.sin(yaw) * (r + 7));
+  });
+  actx.stroke();
+  actx.fillStyle = "#1d232a";
+  s.vehicles.forEach((q, k) => {
+    const p = dashboard.drawn[k];
+    if (q.id === leader) { actx.strokeStyle = "#8250df"; actx.lineWidth = 2; actx.beginPath(); actx.arc(p.x, p.y, r + 3, 0, 2 * Math.PI); actx.stroke(); actx.lineWidth = 1; }
+    if (labels) actx.fillText(String(q.id), p.x + r + 2, p.y - r);
+  });
   if (!s.vehicles.length) {
     actx.fillStyle = "#6b7480"; actx.font = "16px sans-serif";
     actx.fillText(s.world_known ? "waiting for states…" : "no swarm on this DDS domain yet", 20, 30);
@@ -258,7 +284,7 @@ function addTrails(s) {
     let t = trails.get(q.id);
     if (!t) { t = []; trails.set(q.id, t); }
     t.push([q.position[0], q.position[1]]);
-    if (t.length > TRAIL_POINTS) t.shift();
+    while (t.length > (s.vehicles.length > 30 ? TRAIL_POINTS / 4 : TRAIL_POINTS)) t.shift();  // 2.5 s each above 30 vehicles
   }
 }
 
