@@ -30,15 +30,27 @@ async function waitFor(page, fn, arg, timeoutMs, what) {
 // A click at world coordinates (m): the page's own transform, then a real mouse click.
 // The pointer first goes onto the map (the page then holds its zoom), and
 // the point is converted again just before the click.
+// The map must be where the click lands: clicking a control may have scrolled
+// the page (a long event list), so the map is brought back into view first and
+// the element under the point is checked.
 async function clickWorld(page, x, y) {
   const toScreen = () => page.evaluate((x, y) => {
-    const r = document.getElementById("arena").getBoundingClientRect(), s = window.dashboard.worldToScreen(x, y);
-    return { x: r.left + s.x, y: r.top + s.y };
+    const arena = document.getElementById("arena");
+    let r = arena.getBoundingClientRect(), s = window.dashboard.worldToScreen(x, y);
+    let hit = document.elementFromPoint(r.left + s.x, r.top + s.y);
+    if (hit !== arena) {
+      arena.scrollIntoView({ block: "start", inline: "start" });
+      r = arena.getBoundingClientRect();
+      s = window.dashboard.worldToScreen(x, y);
+      hit = document.elementFromPoint(r.left + s.x, r.top + s.y);
+    }
+    return { x: r.left + s.x, y: r.top + s.y, onMap: hit === arena };
   }, x, y);
   let p = await toScreen();
   await page.mouse.move(p.x, p.y);
   await sleep(100);
   p = await toScreen();
+  if (!p.onMap) failures.push(`world point (${x}, ${y}) is not on the visible map (screen ${p.x}, ${p.y})`);
   await page.mouse.click(p.x, p.y);
 }
 
@@ -125,7 +137,8 @@ async function freeSpot(page, clearance, avoidSegment) {
     const obstacle = await freeSpot(page, 2.5, [centroid[0], centroid[1], goal.x, goal.y]);
     if (!obstacle) throw new Error("no free spot for an obstacle in view");
     result.obstacle_clicked = obstacle;
-    await page.click("input[name=clickmode][value=add]");
+    // The radio buttons by the DOM (a real click would scroll the page to them).
+    await page.$eval("input[name=clickmode][value=add]", (e) => { e.checked = true; });
     await page.$eval("#radius", (e) => { e.value = "0"; });
     await page.evaluate(() => { window.dashboard.lastMessage = ""; });
     expectRejection = true;
@@ -146,7 +159,7 @@ async function freeSpot(page, clearance, avoidSegment) {
     result.obstacles = mission.obstacles;
     if (!mission.obstacles.some((o) => Math.hypot(o.x - obstacle.x, o.y - obstacle.y) < 0.1 && Math.abs(o.radius - 0.4) < 1e-9))
       failures.push(`the obstacle is not in GET /api/mission: ${JSON.stringify(mission.obstacles)}`);
-    await page.click("input[name=clickmode][value=goal]");
+    await page.$eval("input[name=clickmode][value=goal]", (e) => { e.checked = true; });
     await sleep(1500);  // a few frames with the obstacle
     await page.screenshot({ path: screenshot });
     result.screenshot = screenshot;

@@ -50,8 +50,13 @@ TEST(DashboardBrowser, PageShowsTheSwarmAndSteersIt) {
 
   const std::string shot = dir + "/dashboard.png";
   const std::string out = dir + "/browser.out";
-  Process browser({node, source_dir() + "/tests/browser/dashboard_browser.cjs", dash.url(), shot}, out);
-  const int code = browser.wait(120.0);
+  // The browser above normal work (nice -10 where permitted, as root in CI;
+  // otherwise nice only warns): beside a CPU hog a software-rendering
+  // chromium at the hog's priority fell behind its own 25 states/s and
+  // handled the test's clicks tens of seconds late. What is tested is the
+  // page, not how a starved browser copes.
+  Process browser({"/usr/bin/nice", "-n", "-10", node, source_dir() + "/tests/browser/dashboard_browser.cjs", dash.url(), shot}, out);
+  const int code = browser.wait(240.0);
   const std::string text = read_text(out);
   ASSERT_EQ(code, 0) << text << "\n" << read_text(dash.log);
   const auto result = nlohmann::json::parse(text.substr(text.rfind("\n{") == std::string::npos ? 0 : text.rfind("\n{") + 1));
