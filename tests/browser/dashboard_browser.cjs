@@ -82,6 +82,7 @@ async function freeSpot(page, clearance, avoidSegment) {
   const browser = await puppeteer.launch({
     executablePath: process.env.SWARM_CHROMIUM || "/usr/bin/chromium",
     headless: true,
+    timeout: 120000,  // the launch: beside a CPU hog and other tests chromium took over 30 s to start
     args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run", "--window-size=1400,900"],
     defaultViewport: { width: 1400, height: 900 },
   });
