@@ -7,5 +7,5 @@ target_link_libraries(test_dashboard_browser PRIVATE PkgConfig::HTTPLIB nlohmann
 target_include_directories(test_dashboard_browser PRIVATE ${PROJECT_SOURCE_DIR}/tests/integration)
 target_compile_definitions(test_dashboard_browser PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BUILD_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(test_dashboard_browser sim_world agent ground_station)
-gtest_discover_tests(test_dashboard_browser PROPERTIES LABELS browser TIMEOUT 300 DISCOVERY_TIMEOUT 60
+gtest_discover_tests(test_dashboard_browser PROPERTIES LABELS browser TIMEOUT 600 DISCOVERY_TIMEOUT 60
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

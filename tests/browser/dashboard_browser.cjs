@@ -54,6 +54,18 @@ async function clickWorld(page, x, y) {
   await page.mouse.click(p.x, p.y);
 }
 
+// The pointer onto the middle of the map: the page then holds its view.
+async function holdView(page) {
+  const c = await page.evaluate(() => {
+    const arena = document.getElementById("arena");
+    arena.scrollIntoView({ block: "start", inline: "start" });
+    const r = arena.getBoundingClientRect();
+    return { x: r.left + r.width / 2, y: r.top + r.height / 2 };
+  });
+  await page.mouse.move(c.x, c.y);
+  await sleep(300);
+}
+
 // A point of the visible map (m, on a mm grid) farthest from `avoid` points
 // and segments, at least `clearance` m from each; null if none.
 async function freeSpot(page, clearance, avoidSegment) {
@@ -103,19 +115,16 @@ async function freeSpot(page, clearance, avoidSegment) {
     // 3 vehicles drawn, and their drawn positions change.
     if (await waitFor(page, () => window.dashboard && window.dashboard.state && window.dashboard.drawn.length === 3 &&
                                   window.dashboard.state.controls.enabled, null, 60000, "3 vehicles drawn and the controls enabled")) {
-      const first = await page.evaluate(() => JSON.stringify(window.dashboard.drawn));
-      const moved = await waitFor(page, (before) => {
-        const b = JSON.parse(before), now = window.dashboard.drawn;
-        return now.length === 3 && now.some((v, i) => Math.hypot(v.x - b[i].x, v.y - b[i].y) > 2);
-      }, first, 30000, "the drawn vehicles to move");
-      result.vehicles_moved = moved;
     }
     // Update rate the page itself measured (its #rate field, states per second).
     await sleep(2500);
     result.updates_per_s = await page.evaluate(() => window.dashboard.rate);
     result.frames_per_s = await page.evaluate(() => window.dashboard.fps);
 
-    // A click sets the goal.
+    // A click sets the goal. The pointer rests on the map first, so that the
+    // page holds its view while the points are chosen and clicked (the view
+    // otherwise re-fits to the vehicles and the goal as they move).
+    await holdView(page);
     const goal = await freeSpot(page, 3.0);
     if (!goal) throw new Error("no free spot for a goal in view");
     result.goal_clicked = goal;
@@ -129,12 +138,20 @@ async function freeSpot(page, clearance, avoidSegment) {
       return m && m.goal && Math.hypot(m.goal[0] - g.x, m.goal[1] - g.y) < 0.1 && m.revisions.goal >= 2;
     }, goal, 45000, "the new goal in the page's state");
     result.goal = await page.evaluate(() => window.dashboard.state.mission.goal);
+    // The drawn vehicles move (towards that goal, at least 3 m away: whatever
+    // the swarm did before the page was up, it flies now).
+    const first = await page.evaluate(() => JSON.stringify(window.dashboard.drawn));
+    result.vehicles_moved = await waitFor(page, (before) => {
+      const b = JSON.parse(before), now = window.dashboard.drawn;
+      return now.length === 3 && now.some((v, i) => Math.hypot(v.x - b[i].x, v.y - b[i].y) > 2);
+    }, first, 60000, "the drawn vehicles to move");
 
     // A refused change shows its reason: an obstacle of radius 0.
     const centroid = await page.evaluate(() => {
       const v = window.dashboard.state.vehicles;
       return [v.reduce((a, q) => a + q.position[0], 0) / v.length, v.reduce((a, q) => a + q.position[1], 0) / v.length];
     });
+    await holdView(page);
     const obstacle = await freeSpot(page, 2.5, [centroid[0], centroid[1], goal.x, goal.y]);
     if (!obstacle) throw new Error("no free spot for an obstacle in view");
     result.obstacle_clicked = obstacle;

@@ -5,6 +5,8 @@
 // missing (deploy/setup_browser.sh installs them). DDS domain 104.
 #include <gtest/gtest.h>
 
+#include <csignal>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -44,9 +46,11 @@ TEST(DashboardBrowser, PageShowsTheSwarmAndSteersIt) {
   // and lockstep (17 x here) settles before the page has loaded. 150 s of
   // simulated time are about 50 s of wall time; a slower machine slips the
   // simulated clock, and every check below is in simulated time.
-  swarm.start_sim({"--clock", "realtime", "--realtime-factor", "3", "--duration", "400"});
+  swarm.start_sim({"--clock", "realtime", "--realtime-factor", "3", "--duration", "3000"});
   for (int id : {1, 2, 3}) swarm.start_agent(id, {"--rate", "300"});
-  swarm.start_recorder(run, {"--duration", "150", "--quiet"});
+  // The recorder runs until the page's changes have been flown (below): a
+  // browser starting slowly beside a CPU hog clicked after a fixed 150 s.
+  swarm.start_recorder(run, {"--duration", "3000", "--quiet"});
 
   const std::string shot = dir + "/dashboard.png";
   const std::string out = dir + "/browser.out";
@@ -66,8 +70,12 @@ TEST(DashboardBrowser, PageShowsTheSwarmAndSteersIt) {
   std::cout << "page: " << result["updates_per_s"] << " updates/s, " << result["frames_per_s"] << " frames/s; screenshot " << shot << "\n";
   const double gx = result["goal_clicked"]["x"], gy = result["goal_clicked"]["y"];
 
-  // The click's goal reached the swarm: in the recorder's files.
-  ASSERT_EQ(swarm.recorder->wait(300.0), 0) << read_text(dir + "/ground_station.log");
+  // The click's goal reached the swarm: in the recorder's files, 90 simulated
+  // seconds after the page was done.
+  const double page_done_at = last_state_time(run);
+  ASSERT_TRUE(wait_for_sim_time(run, page_done_at + 90.0, 240.0)) << read_text(dir + "/sim_world.log");
+  swarm.recorder->signal(SIGINT);
+  ASSERT_EQ(swarm.recorder->wait(30.0), 0) << read_text(dir + "/ground_station.log");
   const auto summary = read_json(run + "/summary.json");
   // The click's inverse transform lands within a few mm of the aimed point.
   EXPECT_NEAR(summary["goal"][0].get<double>(), gx, 0.05) << summary.dump();

@@ -119,9 +119,13 @@ TEST(Dashboard, ServesALiveSwarmAndValidatesEveryChangeLikeTheCli) {
   EXPECT_EQ(status, 400);
   post(http, "/api/goal", std::string(2 * 1024 * 1024, ' '), &status);  // beyond the server's payload limit
   EXPECT_EQ(status, 413);
-  // An obstacle on top of a vehicle: the CLI's check, its message.
-  const double vx = s["vehicles"][0]["position"][0], vy = s["vehicles"][0]["position"][1];
-  const json on_vehicle = post(http, "/api/obstacle", json{{"action", "add"}, {"x", vx}, {"y", vy}, {"radius", 0.5}}.dump(), &status);
+  // An obstacle on top of a vehicle: the CLI's check, its message. Where the
+  // vehicle is now, 5 m wide: the swarm keeps flying while the request is
+  // answered (a loaded machine took seconds), and paper_delta's whole flight
+  // is under 4 m, so the vehicle is still under it then.
+  const json now = json::parse(http.Get("/api/state")->body);
+  const double vx = now["vehicles"][0]["position"][0], vy = now["vehicles"][0]["position"][1];
+  const json on_vehicle = post(http, "/api/obstacle", json{{"action", "add"}, {"x", vx}, {"y", vy}, {"radius", 5.0}}.dump(), &status);
   EXPECT_EQ(status, 400);
   EXPECT_NE(on_vehicle["error"].get<std::string>().find("rejected"), std::string::npos) << on_vehicle.dump();
   EXPECT_EQ(json::parse(http.Get("/api/mission")->body)["revisions"], before["revisions"]) << "a refused change was published";
