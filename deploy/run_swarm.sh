@@ -102,8 +102,8 @@ case "$FAULT_LAYER" in sim|wire) ;; *) die "--fault-layer must be sim or wire";;
 [ -z "$RT_PRIORITY" ] || [[ "$RT_PRIORITY" =~ ^[1-9][0-9]?$ ]] || die "--rt-priority must be 1..99"
 # One priority for all: sim_world one above the agents was measured no better
 # (docs/performance.md, realtime under a CPU hog).
-SIM_RT=("${LOCK_MEMORY[@]}"); AGENT_RT=("${LOCK_MEMORY[@]}")
-[ -n "$RT_PRIORITY" ] && SIM_RT+=(--rt-priority "$RT_PRIORITY") && AGENT_RT+=(--rt-priority "$RT_PRIORITY")
+RT=("${LOCK_MEMORY[@]}")
+[ -n "$RT_PRIORITY" ] && RT+=(--rt-priority "$RT_PRIORITY")
 require_exes sim_world/sim_world agents/agent ground_station/ground_station
 
 # Vehicle ids and duration from the simulator, which parses and validates the
@@ -191,14 +191,14 @@ fi
 SIM_TRANSPORT=("${COMMON[@]}" "${SEC_SIM[@]}")
 
 echo "run_swarm: '$NAME', ${#IDS[@]} vehicles in $NPROCS agent process(es), $CLOCK clock, domain $DOMAIN, $TRANSPORT${SECURITY:+, secured by $SECURITY}, status every $STATUS_EVERY cycle(s); logs in $RUN_DIR"
-"$BUILD/sim_world/sim_world" "$SCENARIO" --clock "$CLOCK" "${SIM_TRANSPORT[@]}" "${SIM_FAULTS[@]}" "${SIM_RT[@]}" \
+"$BUILD/sim_world/sim_world" "$SCENARIO" --clock "$CLOCK" "${SIM_TRANSPORT[@]}" "${SIM_FAULTS[@]}" "${RT[@]}" \
   --min-state-readers $((NPROCS + 1)) "${DUR_ARGS[@]}" --stats "$RUN_DIR/sim_stats.json" > "$RUN_DIR/sim_world.log" 2>&1 &
 PIDS+=($!); NAMES+=(sim_world); LOGS+=("$RUN_DIR/sim_world.log")
 for g in "${GROUPS_[@]}"; do
   GROUP_FAULTS=("${AGENT_FAULTS[@]}")
   [ -n "$WIRE_FAULT_IDS" ] && [[ "$WIRE_FAULT_IDS" != *",$g,"* ]] && GROUP_FAULTS=()
   mapfile -t SEC_AGENT < <(sec_agent "$g")
-  "$BUILD/agents/agent" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${AGENT_RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
+  "$BUILD/agents/agent" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
   PIDS+=($!); NAMES+=("agent $g"); LOGS+=("$RUN_DIR/agent_${g//,/_}.log")
 done
 "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" record "$SCENARIO" --run-dir "$RUN_DIR" "${DUR_ARGS[@]}" $UNTIL $QUIET \

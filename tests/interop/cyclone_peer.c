@@ -208,24 +208,22 @@ static dds_qos_t *qos_of(bool reliable, bool transient_local, int32_t depth, boo
   return q;
 }
 
-static dds_entity_t make_reader(dds_entity_t pp, dds_entity_t topic, dds_qos_t *q) {
-  const dds_entity_t r = dds_create_reader(pp, topic, q, NULL);
+// A reader or writer created from `q` (freed here); a failure ends the peer.
+static dds_entity_t checked(dds_entity_t e, dds_qos_t *q, const char *what) {
   dds_delete_qos(q);
-  if (r < 0) {
-    fprintf(stderr, "cyclone_peer: cannot create a reader: %s\n", dds_strretcode(r));
+  if (e < 0) {
+    fprintf(stderr, "cyclone_peer: cannot create a %s: %s\n", what, dds_strretcode(e));
     exit(1);
   }
-  return r;
+  return e;
+}
+
+static dds_entity_t make_reader(dds_entity_t pp, dds_entity_t topic, dds_qos_t *q) {
+  return checked(dds_create_reader(pp, topic, q, NULL), q, "reader");
 }
 
 static dds_entity_t make_writer(dds_entity_t pp, dds_entity_t topic, dds_qos_t *q) {
-  const dds_entity_t w = dds_create_writer(pp, topic, q, NULL);
-  dds_delete_qos(q);
-  if (w < 0) {
-    fprintf(stderr, "cyclone_peer: cannot create a writer: %s\n", dds_strretcode(w));
-    exit(1);
-  }
-  return w;
+  return checked(dds_create_writer(pp, topic, q, NULL), q, "writer");
 }
 
 static const char *mode_name(swarm_msg_v1_VehicleMode m) {
