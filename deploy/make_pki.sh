@@ -83,6 +83,7 @@ topic() {
 T_STATE="$(topic kTopicSwarmState)"; T_COMMAND="$(topic kTopicCommand)"; T_STATUS="$(topic kTopicAgentStatus)"
 T_GOAL="$(topic kTopicGoal)"; T_OBSTACLES="$(topic kTopicObstacles)"; T_FORMATION="$(topic kTopicFormation)"
 T_EVENT="$(topic kTopicWorldEvent)"; T_INFO="$(topic kTopicWorldInfo)"; T_ACK="$(topic kTopicRecorderAck)"
+T_BATCH="$(topic kTopicStateBatch)"
 P_PREFIX="$(topic kCommandPartitionPrefix)"; P_ALL="$(topic kCommandPartitionAll)"
 MISSION=("$T_GOAL" "$T_OBSTACLES" "$T_FORMATION")
 
@@ -206,16 +207,17 @@ write_permissions() {  # name (rules on stdin)
   sign "$DIR/governance.xml" "$d/governance.p7s"
 }
 
-# What a recorder reads (ground_station record): states, statuses, events, the
-# world info and the mission; it acknowledges ticks in lockstep.
+# What a recorder reads (ground_station record): states (the live stream, which
+# the dashboard shows, and the batches it records), statuses, events, the world
+# info and the mission; it acknowledges ticks in lockstep.
 recorder_rules() {
-  rule subscribe "" "$T_STATE" "$T_STATUS" "$T_EVENT" "$T_INFO" "${MISSION[@]}"
+  rule subscribe "" "$T_STATE" "$T_BATCH" "$T_STATUS" "$T_EVENT" "$T_INFO" "${MISSION[@]}"
   rule publish "" "$T_ACK"
 }
 
 make_identity sim_world
 {
-  rule publish "" "$T_STATE" "$T_EVENT" "$T_INFO" "${MISSION[@]}"
+  rule publish "" "$T_STATE" "$T_BATCH" "$T_EVENT" "$T_INFO" "${MISSION[@]}"
   rule subscribe "$P_ALL" "$T_COMMAND"
   rule subscribe "" "$T_ACK" "${MISSION[@]}"
 } | write_permissions sim_world

@@ -50,7 +50,7 @@ GroundStationNode::GroundStationNode(const Scenario& scenario, const dds::Partic
 }
 
 GroundStationNode::~GroundStationNode() {
-  state_reader_.reset();
+  batch_reader_.reset();
   ack_writer_.reset();
   status_reader_.reset();
   event_reader_.reset();
@@ -61,14 +61,18 @@ GroundStationNode::~GroundStationNode() {
 // (a recorder slower than the swarm then sets the pace instead of its memory).
 constexpr std::size_t kMaxUnackedBacklog = 20000;
 
-void GroundStationNode::on_state(const msg::SwarmState& s) {
+// A batch of consecutive ticks (idl/swarm.idl, kTopicStateBatch), reliable
+// and in order: holding its last tick means holding every earlier one.
+void GroundStationNode::on_batch(const msg::SwarmStateBatch& batch) {
+  if (batch.states().empty()) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  states_.push_back(s);
-  if (!s.lockstep()) return;
-  // Acknowledge on the DDS thread as the sample arrives (it is in memory now),
-  // so the simulator waits for the recorder no longer than for its agents.
-  latest_ack_.world_epoch(s.world_epoch());
-  latest_ack_.tick(s.tick());
+  for (const auto& s : batch.states()) states_.push_back(s);
+  const msg::SwarmState& last = batch.states().back();
+  if (!last.lockstep()) return;
+  // Acknowledge on the DDS thread as the batch arrives (it is in memory now):
+  // the simulator waits only for a recorder that lags its window.
+  latest_ack_.world_epoch(last.world_epoch());
+  latest_ack_.tick(last.tick());
   ack_withheld_ = states_.size() > kMaxUnackedBacklog;
   if (!ack_withheld_) ack_writer_->write(latest_ack_);
 }
@@ -279,7 +283,7 @@ void GroundStationNode::check_idle_timeout(Recording& run) {
   // recorder started on an empty domain ends too. A simulator that is there
   // but still waits for its agents before tick 0 does not count as idle.
   const double timeout = run.options.idle_timeout_s;
-  if (run.summary.state_samples == 0 && state_reader_->matched() > 0) run.last_state_wall = Clock::now();
+  if (run.summary.state_samples == 0 && batch_reader_->matched() > 0) run.last_state_wall = Clock::now();
   if (timeout <= 0 || std::chrono::duration<double>(Clock::now() - run.last_state_wall).count() <= timeout) return;
   run.summary.end_reason = fmt::format("no states for {} s", timeout);
   if (run.summary.state_samples == 0) spdlog::warn("no swarm state received in {} s: is sim_world running on this domain?", timeout);
@@ -290,9 +294,9 @@ void GroundStationNode::check_idle_timeout(Recording& run) {
 int GroundStationNode::record(const RecordOptions& opt, const std::atomic<bool>& stop) {
   ack_writer_ = std::make_unique<dds::Writer<msg::RecorderAck, msg::RecorderAckPubSubType>>(
       *participant_, msg::kTopicRecorderAck, msg::kQosStreamWriter);
-  state_reader_ = std::make_unique<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>>(
-      *participant_, msg::kTopicSwarmState, msg::kQosRecordReader,
-      [this](const msg::SwarmState& s, const dds::fdds::SampleInfo&) { on_state(s); });
+  batch_reader_ = std::make_unique<dds::Reader<msg::SwarmStateBatch, msg::SwarmStateBatchPubSubType>>(
+      *participant_, msg::kTopicStateBatch, msg::kQosBatchReader,
+      [this](const msg::SwarmStateBatch& b, const dds::fdds::SampleInfo&) { on_batch(b); });
   status_reader_ = std::make_unique<dds::Reader<msg::AgentStatus, msg::AgentStatusPubSubType>>(
       *participant_, msg::kTopicAgentStatus, msg::kQosRecordReader,
       [this](const msg::AgentStatus& s, const dds::fdds::SampleInfo&) { on_status(s); });

@@ -61,7 +61,7 @@ class GroundStationNode {
   void check_idle_timeout(Recording& run);  // sets run.done after idle_timeout_s without states
   void note_pace(Recording& run, const msg::SwarmState& s);  // real-time factor, late ticks, slow warnings
 
-  void on_state(const msg::SwarmState& s);
+  void on_batch(const msg::SwarmStateBatch& batch);
   void on_status(const msg::AgentStatus& s);
   void on_event(const msg::WorldEvent& e);
 
@@ -69,7 +69,7 @@ class GroundStationNode {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::MissionListener> mission_listener_;
   std::unique_ptr<dds::MissionPublisher> mission_publisher_;
-  std::unique_ptr<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>> state_reader_;
+  std::unique_ptr<dds::Reader<msg::SwarmStateBatch, msg::SwarmStateBatchPubSubType>> batch_reader_;  // record: every tick
   std::unique_ptr<dds::Reader<msg::AgentStatus, msg::AgentStatusPubSubType>> status_reader_;
   std::unique_ptr<dds::Reader<msg::WorldEvent, msg::WorldEventPubSubType>> event_reader_;
   std::unique_ptr<dds::Writer<msg::RecorderAck, msg::RecorderAckPubSubType>> ack_writer_;

@@ -7,7 +7,8 @@
 
   Streams (swarm/state, swarm/command, swarm/agent_status):
     best-effort, keep-last, volatile. A control loop wants the newest sample;
-    a retransmitted old state is worse than none. Liveliness AUTOMATIC with a
+    a retransmitted old state is worse than none. The recorder, which wants
+    every tick, reads swarm/state_batch instead (swarm_batch_*: reliable). Liveliness AUTOMATIC with a
     1 s lease lets the simulator notice an agent process that died (kill -9)
     even in lockstep, where silence may also mean "still computing".
   Mission (goal, obstacles, formation):
@@ -22,7 +23,7 @@
     <data_writer profile_name="swarm_stream_writer">
       <!-- Depth 64: a best-effort writer's history; no process uses data
            sharing (dds/participant.cpp says why), so readers get samples from
-           their sockets and the recorder keeps up through its own handshake. -->
+           their sockets. -->
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
       </topic>
@@ -36,6 +37,37 @@
         </liveliness>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+    </data_writer>
+
+    <data_writer profile_name="swarm_batch_writer">
+      <!-- swarm/state_batch, the recorder's copy of the states
+           (kStateBatchTicks ticks per sample). Reliable: a lost datagram is
+           repaired. Depth 64 batches = 1024 ticks, far more than a lockstep
+           recorder may lag (kRecorderWindowTicks, idl/swarm.idl), so no batch a
+           live recorder still needs leaves the history; keep-last, so a
+           realtime simulator never blocks on a slow reader. allocated_samples:
+           payloads reserved up front at the type's maximum size (16 states of
+           256 vehicles, ~0.5 MB each); the pool grows on demand. -->
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos><allocated_samples>2</allocated_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <!-- A reader learns of a lost sample from the next heartbeat, and
+           heartbeats go out only while a reader has not acknowledged: 25 ms
+           bounds a repair's delay (Fast DDS' default is 3 s). -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>25000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
 
     <data_reader profile_name="swarm_stream_reader">
@@ -64,6 +96,20 @@
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <data_reader profile_name="swarm_batch_reader">
+      <!-- A recorder's swarm/state_batch: reliable and keep-all, so every
+           batch arrives, in order; a full history (the recorder's DDS thread
+           moves samples out at once) refuses a sample, which the writer resends. -->
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos><max_samples>64</max_samples><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>2</allocated_samples></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>

@@ -12,7 +12,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"sim_world: the world simulator. Integrates every vehicle's quadrotor dynamics (eqs. 2-7, RK4) at the "
                "physics rate, publishes swarm/state at the state rate, applies each vehicle's latest command from "
-               "swarm/vehicle_<id>/command (zero-order hold, failsafe on timeout) and reports collisions."};
+               "swarm/command, partition vehicle_<id> (zero-order hold, failsafe on timeout) and reports collisions."};
   std::string scenario_path;
   std::string clock = "realtime";
   swarm::SimOptions options;
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
   app.add_option("--duration", options.duration_s, "simulated seconds to run; 0 = until Ctrl-C")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--start-timeout", options.start_timeout_s, "wall seconds to wait for all agents before tick 0")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--min-state-readers", options.min_state_readers, "also wait for this many swarm/state readers (agent processes + recorders)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--min-state-readers", options.min_state_readers, "also wait for this many state readers (agent processes on swarm/state + recorders on swarm/state_batch)")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--answer-timeout", options.answer_timeout_s, "lockstep: wall seconds an agent may take to answer a tick before it is declared lost")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--retransmit", options.retransmit_s,
                  "lockstep: wall seconds between resends of a tick's state while answers are missing (lost samples)")

@@ -46,6 +46,10 @@ SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
   participant_ = std::make_unique<dds::Participant>(dds_options);
   state_writer_ = std::make_unique<dds::Writer<msg::SwarmState, msg::SwarmStatePubSubType>>(
       *participant_, msg::kTopicSwarmState, msg::kQosStreamWriter);
+  batch_writer_ = std::make_unique<dds::Writer<msg::SwarmStateBatch, msg::SwarmStateBatchPubSubType>>(
+      *participant_, msg::kTopicStateBatch, msg::kQosBatchWriter);
+  batch_msg_.world_epoch(epoch_);
+  batch_msg_.states().reserve(msg::kStateBatchTicks);
   event_writer_ = std::make_unique<dds::Writer<msg::WorldEvent, msg::WorldEventPubSubType>>(
       *participant_, msg::kTopicWorldEvent, msg::kQosEventWriter);
   info_writer_ = std::make_unique<dds::Writer<msg::WorldInfo, msg::WorldInfoPubSubType>>(
@@ -186,14 +190,17 @@ void SimWorldNode::on_recorder_ack(const msg::RecorderAck& a, const dds::fdds::I
   if (a.world_epoch() != epoch_) return;  // meant for an earlier simulator
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    RecorderSlot& slot = recorders_[recorder];
+    RecorderSlot& slot = recorders_.try_emplace(recorder, RecorderSlot{false, 0, false, current_tick_.load()}).first->second;
+    const bool was_behind = recorder_behind_locked(slot, current_tick_.load());
     if (!slot.acked_any || a.tick() > slot.tick) slot.tick = a.tick();
     slot.acked_any = true;
-    if (slot.lost && a.tick() == current_tick_.load()) {
+    if (slot.lost && !recorder_behind_locked(slot, current_tick_.load())) {
       slot.lost = false;
       spdlog::info("a recorder acknowledged again: waiting for it from tick {} on", a.tick());
     }
-    if (!count_answer_locked(slot.counted_tick, a.tick())) return;
+    // Wake the tick thread only if it may have waited for this recorder (it
+    // lags the window rarely); within the window an ack changes nothing.
+    if (!was_behind || recorder_behind_locked(slot, current_tick_.load())) return;
   }
   commands_cv_.notify_all();
 }
@@ -206,13 +213,20 @@ void SimWorldNode::on_recorder_writer(const dds::fdds::InstanceHandle_t& recorde
     // Logged: a recorder that silently leaves the lockstep set is otherwise
     // visible only as holes in its record.
     if (alive) {
-      if (recorders_.try_emplace(recorder).second)
+      if (recorders_.try_emplace(recorder, RecorderSlot{false, 0, false, current_tick_.load()}).second)
         spdlog::info("a recorder joined at tick {}: waiting for its acknowledgements", current_tick_.load());
     } else if (recorders_.erase(recorder) > 0) {
       spdlog::info("a recorder left or lost liveliness at tick {}: no longer waited for", current_tick_.load());
     }
   }
   commands_cv_.notify_all();
+}
+
+// A recorder holds the run back only once it lags more than the window
+// (idl/swarm.idl, kTopicRecorderAck): it acknowledges the last tick of every
+// batch, and reliability brings it every batch.
+bool SimWorldNode::recorder_behind_locked(const RecorderSlot& slot, std::uint64_t tick) {
+  return (slot.acked_any ? slot.tick : slot.joined_tick) + msg::kRecorderWindowTicks < tick;
 }
 
 bool SimWorldNode::tick_answered_locked() {
@@ -223,7 +237,7 @@ bool SimWorldNode::tick_answered_locked() {
     if (live && !(slot.has_command && slot.latest.state_tick() == world_.tick)) ++outstanding;
   }
   for (const auto& [handle, slot] : recorders_)
-    if (!slot.lost && !(slot.acked_any && slot.tick >= world_.tick)) ++outstanding;
+    if (!slot.lost && recorder_behind_locked(slot, world_.tick)) ++outstanding;
   // The listeners count answers down from here and wake us at 0. A count that
   // is off (a writer's liveliness changed meanwhile) only costs a spurious
   // wake-up or waits for the liveliness callback, which always wakes us.
@@ -238,12 +252,12 @@ bool SimWorldNode::wait_for_start(const std::atomic<bool>& stop) {
     refresh_live_writers_locked();
     for (const auto& [id, slot] : commands_)
       if (!slot.live_writer) return false;
-    return state_writer_->matched() >= options_.min_state_readers;
+    return state_readers() >= options_.min_state_readers;
   };
   double next_note = 2.0;
   while (!stop.load()) {
     if (ready()) {
-      spdlog::info("all {} agents matched, {} state readers: starting", commands_.size(), state_writer_->matched());
+      spdlog::info("all {} agents matched, {} state readers: starting", commands_.size(), state_readers());
       // Matching is discovered by each side on its own: give the readers a
       // moment to match us back, or they drop the first samples.
       std::this_thread::sleep_for(std::chrono::milliseconds(250));
@@ -263,13 +277,13 @@ bool SimWorldNode::wait_for_start(const std::atomic<bool>& stop) {
       const auto [missing, ids] = missing_ids();
       spdlog::warn("start timeout ({} s): {} of {} agents missing{}{}, {} state readers (need {}); starting anyway",
                    options_.start_timeout_s, missing, commands_.size(), missing ? " (vehicles " : "",
-                   missing ? ids + ")" : "", state_writer_->matched(), options_.min_state_readers);
+                   missing ? ids + ")" : "", state_readers(), options_.min_state_readers);
       return true;
     }
     if (waited > next_note) {
       const auto [missing, ids] = missing_ids();
       spdlog::info("waiting ({:.0f} s): agents of vehicles [{}] missing, {} state readers (need {})", waited, ids,
-                   state_writer_->matched(), options_.min_state_readers);
+                   state_readers(), options_.min_state_readers);
       next_note += 5.0;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -368,6 +382,14 @@ void SimWorldNode::publish_state() {
   state_msg_.wall_stamp_ns(dds::wall_clock_ns());
   state_writer_->write(state_msg_);
   ++states_published_;
+  batch_msg_.states().push_back(state_msg_);
+  if (batch_msg_.states().size() >= msg::kStateBatchTicks) flush_state_batch();
+}
+
+void SimWorldNode::flush_state_batch() {
+  if (batch_msg_.states().empty()) return;
+  batch_writer_->write(batch_msg_);
+  batch_msg_.states().clear();
 }
 
 void SimWorldNode::publish_events(const std::vector<WorldEvent>& events) {
@@ -401,7 +423,7 @@ bool SimWorldNode::lockstep_collect(const std::atomic<bool>& stop) {
     if (tick_answered_locked()) break;
     if (seconds_since(tick_start) > options_.answer_timeout_s) {
       for (auto& [handle, slot] : recorders_) {
-        if (!slot.lost && !(slot.acked_any && slot.tick >= world_.tick)) {
+        if (!slot.lost && recorder_behind_locked(slot, world_.tick)) {
           slot.lost = true;
           ++recorder_timeouts_;
           spdlog::warn("t={:.2f} a recorder did not acknowledge tick {} within {} s: continuing without it (its "
@@ -487,6 +509,16 @@ void SimWorldNode::pace_realtime(Clock::time_point& next_wall, Clock::duration w
   }
 }
 
+// The last batches a recorder lags behind (up to the window in lockstep) are
+// still in the reliable writer's history: deleting the writer now would lose
+// them.
+void SimWorldNode::wait_for_recorders_at_end() {
+  const double timeout = options_.clock == ClockMode::kLockstep ? options_.answer_timeout_s : 2.0;
+  if (!batch_writer_->wait_for_acknowledgments(timeout))
+    spdlog::warn("a recorder has not acknowledged every state within {} s of the end: its record may end early",
+                 timeout);
+}
+
 void SimWorldNode::update_real_time_factor() {
   const auto now = Clock::now();
   const double wall = std::chrono::duration<double>(now - window_start_wall_).count();
@@ -516,7 +548,7 @@ void SimWorldNode::log_progress() {
   }
   spdlog::info("t={:7.2f} s tick {} vehicles active {} failsafe {} states {} retransmits {} state readers {}",
                world_.time, world_.tick, active, failsafe, states_published_, retransmissions_,
-               state_writer_->matched());
+               state_readers());
 }
 
 int SimWorldNode::run(const std::atomic<bool>& stop) {
@@ -552,6 +584,8 @@ int SimWorldNode::run(const std::atomic<bool>& stop) {
     current_tick_.store(world_.tick);
     update_real_time_factor();
   }
+  flush_state_batch();
+  if (!stop.load()) wait_for_recorders_at_end();
   const double wall = seconds_since(wall_start);
   std::vector<float> lat;
   {

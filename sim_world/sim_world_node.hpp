@@ -1,7 +1,7 @@
 #pragma once
 // sim_world's node: adapts DDS to the pure World (core/world.hpp). It owns the
-// participant, publishes swarm/state every tick, takes each vehicle's command
-// from its own topic, keeps the mission (it is the mission's keeper: it mirrors
+// participant, publishes swarm/state every tick, takes every vehicle's command
+// from swarm/command (a partition per vehicle), keeps the mission (it is the mission's keeper: it mirrors
 // the newest revision it sees and applies the scenario timeline) and publishes
 // world events.
 #include <atomic>
@@ -35,7 +35,7 @@ struct SimOptions {
   ClockMode clock = ClockMode::kRealtime;
   double duration_s = 0.0;            // sim s; 0: until stopped
   double start_timeout_s = 30.0;      // wall s to wait for every agent (and readers) before tick 0
-  int min_state_readers = 0;          // also wait for this many matched swarm/state readers
+  int min_state_readers = 0;          // also wait for this many matched state readers (state_readers())
   double answer_timeout_s = 10.0;     // lockstep, wall s: a live agent silent this long at a tick is lost
                                       // (a killed agent is noticed sooner, by liveliness: 1 s lease)
   double retransmit_s = 0.05;         // lockstep, wall s: resend the tick's state (best-effort loss)
@@ -79,11 +79,14 @@ class SimWorldNode {
   struct RecorderSlot {
     bool acked_any = false;
     std::uint64_t tick = 0;
-    bool lost = false;                    // declared lost after answer_timeout_s, until it acknowledges again
-    std::uint64_t counted_tick = 0;       // as CommandSlot::counted_tick
+    bool lost = false;                    // declared lost after answer_timeout_s, until it is within the window again
+    std::uint64_t joined_tick = 0;        // the tick it matched at: the window counts from here until its first ack
   };
 
   bool wait_for_start(const std::atomic<bool>& stop);
+  // Matched readers of the states: agent processes and dashboards on
+  // swarm/state, recorders on swarm/state_batch.
+  int state_readers() const { return state_writer_->matched() + batch_writer_->matched(); }
   void on_command(const msg::ControlCommand& command, const dds::fdds::InstanceHandle_t& writer);
   void on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive);
   // The vehicle whose partition `writer` publishes in (0 while unknown, kNoVehicle if none); mutex_ held.
@@ -91,12 +94,17 @@ class SimWorldNode {
   void refresh_live_writers_locked();     // CommandSlot::live_writer from command_writers_ (mutex_ held)
   void on_recorder_ack(const msg::RecorderAck& ack, const dds::fdds::InstanceHandle_t& recorder);
   void on_recorder_writer(const dds::fdds::InstanceHandle_t& recorder, bool alive);
-  bool tick_answered_locked();            // every live agent and recorder has this tick; sets outstanding_ (mutex_ held)
+  // Every live agent answered this tick and no live recorder lags it by more
+  // than msg::kRecorderWindowTicks; sets outstanding_ (mutex_ held).
+  bool tick_answered_locked();
+  static bool recorder_behind_locked(const RecorderSlot& slot, std::uint64_t tick);  // waited for at `tick`
+  void wait_for_recorders_at_end();       // every recorder acknowledged every batch (bounded wait)
   // A listener's answer to `answered_tick`: counts it down once per slot and
   // tick; true when it was the last outstanding one (wake the tick thread).
   bool count_answer_locked(std::uint64_t& counted_tick, std::uint64_t answered_tick);
   void sync_mission();                    // adopt newer DDS revisions, apply timeline, mirror
-  void publish_state();
+  void publish_state();                   // swarm/state, and the tick into the recorders' batch
+  void flush_state_batch();               // swarm/state_batch: the ticks collected so far (none: nothing)
   void publish_events(const std::vector<WorldEvent>& events);
   // Lockstep: EVENT_AGENT_LOST (no answer within answer_timeout_s) or
   // EVENT_AGENT_JOINED (a lost agent answered the current tick again).
@@ -119,6 +127,7 @@ class SimWorldNode {
   std::uint32_t epoch_ = 0;
 
   std::unique_ptr<dds::Writer<msg::SwarmState, msg::SwarmStatePubSubType>> state_writer_;
+  std::unique_ptr<dds::Writer<msg::SwarmStateBatch, msg::SwarmStateBatchPubSubType>> batch_writer_;
   std::unique_ptr<dds::Writer<msg::WorldEvent, msg::WorldEventPubSubType>> event_writer_;
   std::unique_ptr<dds::Writer<msg::WorldInfo, msg::WorldInfoPubSubType>> info_writer_;
   std::unique_ptr<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>> command_reader_;  // all vehicles
@@ -126,6 +135,7 @@ class SimWorldNode {
   std::unique_ptr<dds::MissionListener> mission_listener_;
   std::unique_ptr<dds::MissionPublisher> mission_publisher_;
   msg::SwarmState state_msg_;
+  msg::SwarmStateBatch batch_msg_;               // this batch's ticks so far (recorders, kTopicStateBatch)
   std::unique_ptr<SimulatedTimeFaults> faults_;  // lockstep with simulated-time faults
   std::map<VehicleId, double> view_phase_;       // this tick: when each agent's view arrived (0: nothing new)
 

@@ -182,10 +182,11 @@ TEST(Robustness, RealtimeWith50msDelayAnd20PercentLossConvergesWithoutCollision)
   // commands for 0.5 s with probability 0.2^50, but a machine shared with other
   // work can stall a process that long; the count is printed.)
   EXPECT_GT(s["min_pair_separation_m"].get<double>(), 0.5);
-  // ~20 % of the states never reached the recorder.
-  const double missed = s["state_ticks_missed"].get<double>();
-  const double got = s["state_samples"].get<double>();
-  EXPECT_NEAR(missed / (missed + got), 0.2, 0.05);
+  // The recorder reads the reliable state batches (idl/swarm.idl,
+  // kTopicStateBatch): 20 % of their datagrams are dropped too, and repaired,
+  // so it has every tick (the agents' best-effort stream loses ~20 %).
+  EXPECT_EQ(s["state_ticks_missed"].get<int>(), 0);
+  EXPECT_TRUE(s["complete"].get<bool>());
   const auto stats = read_json(dir + "/sim_stats.json");
   // Sense-to-actuate includes both 50 ms delays.
   EXPECT_GT(stats["latency_ms"]["p50"].get<double>(), 100.0);
@@ -199,11 +200,11 @@ TEST(Robustness, RealtimeWith50msDelayAnd20PercentLossConvergesWithoutCollision)
     EXPECT_LT(count.get<double>() / (100.0 * wall), 0.85) << "vehicle " << id;
   }
   std::printf("[ measured ] settled at t=%.2f s (settle time 0.05 m: %.2f s), final max pair error %.4f m, goal error "
-              "%.4f m, min separation %.3f m, failsafe events %d; latency p50 %.1f ms p99 %.1f ms; states missed %.1f %%\n",
+              "%.4f m, min separation %.3f m, failsafe events %d; latency p50 %.1f ms p99 %.1f ms; states recorded %d\n",
               s["settled_at_s"].get<double>(), s["settle_time_0.05_s"].get<double>(), s["max_pair_error_m"].get<double>(),
               s["goal_error_m"].get<double>(), s["min_pair_separation_m"].get<double>(), s["failsafe_events"].get<int>(),
               stats["latency_ms"]["p50"].get<double>(), stats["latency_ms"]["p99"].get<double>(),
-              100.0 * missed / (missed + got));
+              s["state_samples"].get<int>());
 }
 
 // ---------------------------------------------------------------- kill -9 of an agent

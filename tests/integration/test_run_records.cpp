@@ -87,10 +87,10 @@ nlohmann::json lockstep_with_stalled_recorder(const std::string& dir, int domain
 
 // Issue 9: "Under load the recorder missed 433 of 25,001 lockstep ticks":
 // the recorder was not part of the lockstep handshake, so a recorder
-// descheduled for a moment lost whatever overflowed its history. Now the
-// simulator waits for every live recorder's acknowledgement of a tick as it
-// waits for the agents: a recorder stopped for 0.5 s (less than the 1 s
-// liveliness lease) still gets every tick.
+// descheduled for a moment lost whatever overflowed its history. Now it reads
+// the reliable state batches and the simulator runs at most
+// kRecorderWindowTicks ahead of its acknowledgements: a recorder stopped for
+// 0.5 s (less than the 1 s liveliness lease) still gets every tick.
 TEST(RunRecords, LockstepRecorderGetsEveryTickThroughAStall) {
   const std::string dir = scratch_dir("lockstep_recorder_stall");
   int rc = -1;
@@ -103,12 +103,15 @@ TEST(RunRecords, LockstepRecorderGetsEveryTickThroughAStall) {
 }
 
 // ... and when the simulator had to go on without it (here: it waits only
-// 0.2 s for an answer, the recorder is stopped 0.8 s), the record has a hole
-// and ground_station says so in its exit code (5), not only in summary.json.
+// 0.2 s for an answer, the recorder is stopped 4 s, past its 1 s liveliness
+// lease), the record has a hole and ground_station says so in its exit code
+// (5), not only in summary.json. The hole needs the simulator to run further
+// ahead than the reliable batch writer keeps (64 batches, 1024 ticks) plus
+// what the stopped process's socket holds: 4 s is ~4 x that at 10x real time.
 TEST(RunRecords, LockstepRecordWithAHoleExitsIncomplete) {
   const std::string dir = scratch_dir("lockstep_recorder_hole");
   int rc = -1;
-  const auto s = lockstep_with_stalled_recorder(dir, 163, 0.8, {"--answer-timeout", "0.2"}, &rc);
+  const auto s = lockstep_with_stalled_recorder(dir, 163, 4.0, {"--answer-timeout", "0.2"}, &rc);
   EXPECT_EQ(rc, 5) << read_text(dir + "/ground_station.log");
   EXPECT_GT(s["state_ticks_missed"].get<int>(), 0);
   EXPECT_FALSE(s["complete"].get<bool>());

@@ -2,6 +2,7 @@
 // ground_station executables over Fast DDS, each test on its own domain id.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -202,6 +203,49 @@ TEST(SwarmProcesses, LauncherLockstepStatusEveryTenthCycleIsRecordedWhole) {
   // answer may or may not make it before the recorder stops.
   EXPECT_GE(s["status_samples"].get<int>(), 3 * 200);
   EXPECT_LE(s["status_samples"].get<int>(), 3 * 201);
+}
+
+// Issue 12: the recorder is off the per-tick hand-off. It reads the reliable
+// state batches (idl/swarm.idl, kTopicStateBatch) and the lockstep simulator
+// runs up to kRecorderWindowTicks ahead of its acknowledgements, no further.
+// A recorder stopped (SIGSTOP) for 0.6 s, inside its 1 s liveliness lease:
+// the ticks on swarm/state go on past the stop by more than a batch (the
+// old per-tick acknowledgement let them advance by one) and by no more than
+// the window; continued, the recorder has every tick.
+TEST(SwarmProcesses, LockstepSimulatorRunsAtMostItsWindowAheadOfAStoppedRecorder) {
+  const std::string dir = scratch_dir("recorder_window");
+  constexpr int kDomain = 96;
+  Swarm swarm(dir, kDomain, scenario("paper_delta.yaml"));
+  swarm.start_sim({"--clock", "lockstep", "--min-state-readers", "5", "--duration", "40", "--stats", dir + "/sim_stats.json"});
+  for (int id : {1, 2, 3}) swarm.start_agent(id);
+  swarm.start_recorder(dir + "/run", {"--duration", "40", "--quiet"});
+  dds::ParticipantOptions o;
+  o.domain_id = kDomain;
+  o.name = "tick_watch";
+  dds::Participant participant(o);
+  std::atomic<std::uint64_t> newest{0};
+  dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType> watch(
+      participant, msg::kTopicSwarmState, msg::kQosStreamReader, [&](const msg::SwarmState& st, const dds::fdds::SampleInfo&) {
+        if (st.tick() > newest.load()) newest.store(st.tick());
+      });
+  ASSERT_TRUE(wait_for_sim_time(dir + "/run", 2.0, 60.0)) << read_text(dir + "/ground_station.log");
+  swarm.recorder->signal(SIGSTOP);
+  const std::uint64_t at_stop = newest.load();
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  const std::uint64_t after = newest.load();
+  swarm.recorder->signal(SIGCONT);
+  ASSERT_EQ(swarm.recorder->wait(120.0), 0) << read_text(dir + "/ground_station.log");
+  ASSERT_EQ(swarm.sim->wait(60.0), 0) << read_text(dir + "/sim_world.log");
+  // The recorder had acknowledged a tick a <= at_stop (+ a sample in flight);
+  // the simulator may then publish up to a + window.
+  EXPECT_LE(after, at_stop + msg::kRecorderWindowTicks + 2) << "ran past the window";
+  EXPECT_GT(after, at_stop + msg::kStateBatchTicks) << "waited for the stopped recorder tick by tick";
+  const auto s = read_json(dir + "/run/summary.json");
+  EXPECT_TRUE(s["complete"].get<bool>());
+  EXPECT_EQ(s["state_ticks_missed"].get<int>(), 0);
+  EXPECT_EQ(s["state_samples"].get<int>(), 4001) << "ticks 0..4000";
+  std::printf("[ measured ] swarm/state tick %llu at the stop, %llu 0.6 s later (window %u)\n",
+              static_cast<unsigned long long>(at_stop), static_cast<unsigned long long>(after), msg::kRecorderWindowTicks);
 }
 
 // Issue 12: one command topic with a partition per vehicle. sim_world takes a

@@ -1,8 +1,9 @@
 /* A swarm peer on Eclipse Cyclone DDS, written against the contract alone:
  * its types come from idl/swarm.idl compiled by Cyclone's idlc at build time,
  * nothing from the Fast DDS side is linked. It joins a flying swarm as a
- * lockstep recorder would (it acknowledges every state tick on
- * swarm/recorder_ack, so the simulator waits for it and it sees every tick),
+ * lockstep recorder would (a reliable state reader, and it acknowledges every
+ * state tick on swarm/recorder_ack, so the simulator never runs more than its
+ * window ahead of it; it sees every tick),
  * and checks what another vendor must be able to do (docs/interop.md):
  *
  *   - read every swarm/state tick and write it as the recorder's states.csv
@@ -316,7 +317,12 @@ int main(int argc, char **argv) {
   }
 
   NamedType t_state, t_ack, t_goal, t_formation, t_obstacles, t_info, t_status;
-  name_type(&t_state, &swarm_msg_v1_SwarmState_desc, swarm_msg_kTopicSwarmState, o.ros2_names);
+  /* A recorder (--ack) reads the reliable batches every tick is in, as the
+   * ground station's recorder does; otherwise the live swarm/state stream. */
+  if (o.ack)
+    name_type(&t_state, &swarm_msg_v1_SwarmStateBatch_desc, swarm_msg_kTopicStateBatch, o.ros2_names);
+  else
+    name_type(&t_state, &swarm_msg_v1_SwarmState_desc, swarm_msg_kTopicSwarmState, o.ros2_names);
   name_type(&t_ack, &swarm_msg_v1_RecorderAck_desc, swarm_msg_kTopicRecorderAck, o.ros2_names);
   name_type(&t_goal, &swarm_msg_v1_Goal_desc, swarm_msg_kTopicGoal, o.ros2_names);
   name_type(&t_formation, &swarm_msg_v1_Formation_desc, swarm_msg_kTopicFormation, o.ros2_names);
@@ -325,18 +331,22 @@ int main(int argc, char **argv) {
   name_type(&t_status, &swarm_msg_v1_AgentStatus_desc, swarm_msg_kTopicAgentStatus, o.ros2_names);
   printf("cyclone: domain %d, state topic %s, type %s\n", o.domain, t_state.topic_name, t_state.type_name);
 
-  /* Streams: best-effort, volatile (swarm_stream_*); the state reader keeps
-   * every sample it has not taken yet. Mission and world info: reliable,
-   * transient-local, depth 1 (swarm_mission_*). */
-  const dds_entity_t state_reader = make_reader(pp, make_topic(pp, &t_state), qos_of(false, false, 0, true, false));
+  /* Streams: best-effort, volatile (swarm_stream_*); as a recorder (--ack)
+   * the batch reader is reliable and keep-all like the recorder's
+   * (swarm_batch_reader): the simulator no longer waits for every tick's
+   * acknowledgement, so a lost sample is repaired by DDS, not by a resend.
+   * Mission and world info: reliable, transient-local, depth 1 (swarm_mission_*). */
+  const dds_entity_t state_reader = make_reader(pp, make_topic(pp, &t_state), qos_of(o.ack, false, 0, true, false));
   const dds_entity_t status_reader = make_reader(pp, make_topic(pp, &t_status), qos_of(false, false, 0, true, false));
   const dds_entity_t goal_topic = make_topic(pp, &t_goal);
   const dds_entity_t goal_reader = make_reader(pp, goal_topic, qos_of(true, true, 1, false, false));
   const dds_entity_t formation_reader = make_reader(pp, make_topic(pp, &t_formation), qos_of(true, true, 1, false, false));
   const dds_entity_t obstacle_reader = make_reader(pp, make_topic(pp, &t_obstacles), qos_of(true, true, 1, false, false));
   const dds_entity_t info_reader = make_reader(pp, make_topic(pp, &t_info), qos_of(true, true, 1, false, false));
-  /* The ack writer is what makes us a lockstep recorder: the simulator waits for
-   * every live writer on swarm/recorder_ack (liveliness automatic, 1 s lease). */
+  /* The ack writer is what makes us a lockstep recorder: the simulator lets
+   * every live writer on swarm/recorder_ack lag at most its window
+   * (swarm_msg_kRecorderWindowTicks) before it waits (liveliness automatic,
+   * 1 s lease). We acknowledge every tick, more often than needed. */
   dds_entity_t ack_writer = 0;
   if (o.ack) ack_writer = make_writer(pp, make_topic(pp, &t_ack), qos_of(false, false, 1, false, true));
   const dds_entity_t goal_writer = make_writer(pp, goal_topic, qos_of(true, true, 1, false, false));
@@ -369,6 +379,8 @@ int main(int argc, char **argv) {
 
   void *samples[256] = {NULL};
   dds_sample_info_t infos[256];
+  enum { MAX_TICKS = 256 * 16 };
+  static const swarm_msg_v1_SwarmState *ticks[MAX_TICKS];
   for (;;) {
     const double t = now_s();
     if (t - start > o.timeout_s) {
@@ -407,9 +419,24 @@ int main(int argc, char **argv) {
     samples[0] = NULL; /* loan */
 
     n = dds_take(state_reader, samples, infos, 256, 256);
+    /* The ticks this pass: every state of every batch, or the stream's samples. */
+    int nticks = 0;
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
-      const swarm_msg_v1_SwarmState *s = samples[i];
+      if (!o.ack) {
+        ticks[nticks++] = samples[i];
+        continue;
+      }
+      const swarm_msg_v1_SwarmStateBatch *b = samples[i];
+      for (uint32_t k = 0; k < b->states._length && nticks < MAX_TICKS; ++k) ticks[nticks++] = &b->states._buffer[k];
+      /* Acknowledge as the recorder does: the last tick of each batch, on arrival. */
+      if (b->states._length > 0 && b->states._buffer[b->states._length - 1].lockstep) {
+        swarm_msg_v1_RecorderAck ack = {.world_epoch = b->world_epoch, .tick = b->states._buffer[b->states._length - 1].tick};
+        dds_write(ack_writer, &ack);
+      }
+    }
+    for (int i = 0; i < nticks; ++i) {
+      const swarm_msg_v1_SwarmState *s = ticks[i];
       last_state_at = now_s();
       if (have_tick && s->world_epoch != epoch) {
         printf("cyclone: the simulator restarted (world epoch %" PRIu32 " -> %" PRIu32 ")\n", epoch, s->world_epoch);
@@ -417,11 +444,6 @@ int main(int argc, char **argv) {
       }
       epoch = s->world_epoch;
       lockstep = s->lockstep;
-      /* Acknowledge as the recorder does: every received tick, a resent one again. */
-      if (o.ack && s->lockstep) {
-        swarm_msg_v1_RecorderAck ack = {.world_epoch = s->world_epoch, .tick = s->tick};
-        dds_write(ack_writer, &ack);
-      }
       if (have_tick && s->tick <= last_tick) {
         ++duplicates;
         continue;

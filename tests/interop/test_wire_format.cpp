@@ -152,8 +152,14 @@ TEST(WireFormat, EveryWriterAndReaderStatesXcdr1Alone) {
   fdds::DataWriter* w = participant.create_writer(state, msg::kQosStreamWriter, nullptr, "vehicle_1");  // a partition's publisher too
   EXPECT_EQ(w->get_qos().representation().m_value, xcdr1);
   participant.delete_writer(w);
-  for (const std::string& profile : {msg::kQosMissionReader, msg::kQosEventReader, msg::kQosStreamReader, msg::kQosRecordReader}) {
-    fdds::DataReader* r = participant.create_reader(profile == msg::kQosMissionReader ? topic : state, profile);
+  fdds::Topic* batch = participant.topic<msg::SwarmStateBatchPubSubType>(msg::kTopicStateBatch);
+  w = participant.create_writer(batch, msg::kQosBatchWriter);
+  EXPECT_EQ(w->get_qos().representation().m_value, xcdr1) << msg::kQosBatchWriter;
+  participant.delete_writer(w);
+  for (const std::string& profile : {msg::kQosMissionReader, msg::kQosEventReader, msg::kQosStreamReader, msg::kQosRecordReader,
+                                     msg::kQosBatchReader}) {
+    fdds::Topic* t = profile == msg::kQosMissionReader ? topic : profile == msg::kQosBatchReader ? batch : state;
+    fdds::DataReader* r = participant.create_reader(t, profile);
     EXPECT_EQ(r->get_qos().type_consistency().representation.m_value, xcdr1) << profile;
     participant.delete_reader(r);
   }
