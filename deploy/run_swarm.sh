@@ -16,7 +16,10 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
   --domain N                  DDS domain id 0..232 (default: $SWARM_DOMAIN or 0)
   --transport local|udp|lan   DDS transport (default local: UDP on 127.0.0.1 only;
                               lan: UDP only on all interfaces, multicast discovery)
-  --agents-per-process N      host N agents per agent process (default 1)
+  --agents-per-process N|auto host N agents per agent process (default 1: one process per vehicle);
+                              auto: in lockstep the fastest layout measured (all agents in as few
+                              processes as 25 per process allows, docs/performance.md), said on the
+                              first line; one per vehicle in realtime, with --security or wire faults per vehicle
   --status-every N            agents publish their status (status.csv) every N-th cycle, 0 = never
                               (default 10 in lockstep: a status per cycle costs a sample and a
                               recorder wake-up on every tick; 1 in realtime)
@@ -95,7 +98,7 @@ check_launcher_options
 case "$FAULT_LAYER" in sim|wire) ;; *) die "--fault-layer must be sim or wire";; esac
 [ "$FAULT_LAYER" = sim ] && [ "$CLOCK" = realtime ] && die "--fault-layer sim needs --clock lockstep (realtime faults are on the wire)"
 [ -n "$DOMAIN" ] || die "--domain must be 0..232"
-[[ "$PER_PROC" =~ ^[1-9][0-9]*$ ]] || die "--agents-per-process must be a whole number >= 1"
+[[ "$PER_PROC" == auto || "$PER_PROC" =~ ^[1-9][0-9]*$ ]] || die "--agents-per-process must be a whole number >= 1 or auto"
 [ -n "$STATUS_EVERY" ] || { [ "$CLOCK" = lockstep ] && STATUS_EVERY=10 || STATUS_EVERY=1; }
 [[ "$STATUS_EVERY" =~ ^[0-9]+$ ]] || die "--status-every must be a whole number >= 0"
 [ -z "$DASHBOARD" ] || [[ "$DASHBOARD" =~ ^[0-9]+$ && "$DASHBOARD" -le 65535 ]] || die "--dashboard must be a TCP port 0..65535"
@@ -113,6 +116,20 @@ mapfile -t IDS < <("$BUILD/sim_world/sim_world" "$SCENARIO" --print-ids --log-le
 [ -n "$DURATION" ] || DURATION="$("$BUILD/sim_world/sim_world" "$SCENARIO" --print-duration --log-level warn)" ||
   die "cannot read run.duration_s of '$SCENARIO'"
 DUR_ARGS=(--duration "$DURATION")
+# --agents-per-process auto: a lockstep batch is fastest with few agent
+# processes (each process is hand-offs per tick on a few cores; 25 per process
+# held grid_100, docs/performance.md). Realtime keeps one process per vehicle,
+# the independent agents a deployment has; so do the cases that need it.
+AUTO_NOTE=""
+if [ "$PER_PROC" = auto ]; then
+  if [ "$CLOCK" = lockstep ] && [ -z "$SECURITY" ] && ! { [ "$FAULT_LAYER" = wire ] && [[ "$COMMAND_FAULTS" == *vehicles=* ]]; }; then
+    AUTO_PROCS=$(( (${#IDS[@]} + 24) / 25 )); PER_PROC=$(( (${#IDS[@]} + AUTO_PROCS - 1) / AUTO_PROCS ))
+    AUTO_NOTE="auto layout for a lockstep batch: $PER_PROC agents per process; --agents-per-process 1 for one per vehicle"
+  else
+    PER_PROC=1
+    AUTO_NOTE="auto layout: one agent per process ($([ "$CLOCK" = realtime ] && echo "realtime" || echo "needed by --security or per-vehicle wire faults"))"
+  fi
+fi
 NAME="$(basename "$SCENARIO" .yaml)"
 [ -n "$RUN_DIR" ] || RUN_DIR="$OUT/$NAME-$(date +%Y%m%d-%H%M%S)-$$"
 mkdir -p "$RUN_DIR" || die "cannot create $RUN_DIR"
@@ -190,7 +207,7 @@ else
 fi
 SIM_TRANSPORT=("${COMMON[@]}" "${SEC_SIM[@]}")
 
-echo "run_swarm: '$NAME', ${#IDS[@]} vehicles in $NPROCS agent process(es), $CLOCK clock, domain $DOMAIN, $TRANSPORT${SECURITY:+, secured by $SECURITY}, status every $STATUS_EVERY cycle(s); logs in $RUN_DIR"
+echo "run_swarm: '$NAME', ${#IDS[@]} vehicles in $NPROCS agent process(es)${AUTO_NOTE:+ ($AUTO_NOTE)}, $CLOCK clock, domain $DOMAIN, $TRANSPORT${SECURITY:+, secured by $SECURITY}, status every $STATUS_EVERY cycle(s); logs in $RUN_DIR"
 "$BUILD/sim_world/sim_world" "$SCENARIO" --clock "$CLOCK" "${SIM_TRANSPORT[@]}" "${SIM_FAULTS[@]}" "${RT[@]}" \
   --min-state-readers $((NPROCS + 1)) "${DUR_ARGS[@]}" --stats "$RUN_DIR/sim_stats.json" > "$RUN_DIR/sim_world.log" 2>&1 &
 PIDS+=($!); NAMES+=(sim_world); LOGS+=("$RUN_DIR/sim_world.log")

@@ -187,6 +187,40 @@ TEST(SwarmProcesses, LauncherFliesPaperDelta) {
   expect_delta_converged(read_json(dir + "/run/summary.json"), 0.05);
 }
 
+// Issue 12: --agents-per-process auto takes the fastest lockstep layout (here
+// the three agents in one process) and says so on the launcher's first line;
+// in realtime it keeps one process per vehicle. A bad value is one line, exit 2.
+TEST(SwarmProcesses, LauncherAutoLayoutBatchesLockstepAndSaysSo) {
+  const std::string dir = scratch_dir("launcher_auto_layout");
+  Process lockstep({"/bin/bash", source_dir() + "/deploy/run_swarm.sh", scenario("paper_delta.yaml"), "--duration", "10",
+                    "--agents-per-process", "auto", "--domain", "97", "--run-dir", dir + "/lockstep", "--build-dir",
+                    build_dir(), "--quiet"},
+                   dir + "/lockstep.log");
+  ASSERT_EQ(lockstep.wait(120.0), 0) << read_text(dir + "/lockstep.log");
+  const std::string first = read_text(dir + "/lockstep.log").substr(0, read_text(dir + "/lockstep.log").find('\n'));
+  EXPECT_NE(first.find("3 vehicles in 1 agent process(es) (auto layout for a lockstep batch: 3 agents per process"),
+            std::string::npos) << first;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/lockstep/agent_1_2_3.log"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/lockstep/agent_1.log"));
+  EXPECT_TRUE(read_json(dir + "/lockstep/summary.json")["complete"].get<bool>());
+
+  Process realtime({"/bin/bash", source_dir() + "/deploy/run_swarm.sh", scenario("paper_delta.yaml"), "--clock", "realtime",
+                    "--duration", "2", "--agents-per-process", "auto", "--domain", "97", "--run-dir", dir + "/realtime",
+                    "--build-dir", build_dir(), "--quiet"},
+                   dir + "/realtime.log");
+  ASSERT_EQ(realtime.wait(120.0), 0) << read_text(dir + "/realtime.log");
+  EXPECT_NE(read_text(dir + "/realtime.log").find("3 vehicles in 3 agent process(es) (auto layout: one agent per process (realtime))"),
+            std::string::npos) << read_text(dir + "/realtime.log");
+  for (const char* f : {"agent_1.log", "agent_2.log", "agent_3.log"}) EXPECT_TRUE(std::filesystem::exists(dir + "/realtime/" + f)) << f;
+
+  Process bad({"/bin/bash", source_dir() + "/deploy/run_swarm.sh", scenario("paper_delta.yaml"), "--agents-per-process", "fast",
+               "--build-dir", build_dir()},
+              dir + "/bad.log");
+  EXPECT_EQ(bad.wait(30.0), 2);
+  EXPECT_NE(read_text(dir + "/bad.log").find("--agents-per-process must be a whole number >= 1 or auto"), std::string::npos)
+      << read_text(dir + "/bad.log");
+}
+
 // Issue 12: the launcher's lockstep default publishes agent status every 10th
 // cycle, and the recorder keeps every one of them (and every tick).
 TEST(SwarmProcesses, LauncherLockstepStatusEveryTenthCycleIsRecordedWhole) {
