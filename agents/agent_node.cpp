@@ -114,7 +114,7 @@ void AgentNode::refresh_mission() {
   MissionRevisions r;
   mission_listener_->snapshot(m, r);
   if (r.formation != mission_.revisions.formation) {
-    for (auto& a : agents_) a.formation = local_formation(m.formation, a.id, scenario_.controller.gain_normalisation);
+    for (auto& a : agents_) a.formation = local_formation(m.formation, a.id, scenario_.controller.gain_normalisation, scenario_.controller.bending);
     spdlog::info("formation '{}' revision {} (leader {}, {} edges)", m.formation.name, r.formation, m.formation.leader,
                  m.formation.edges.size());
   }

@@ -32,7 +32,8 @@ double normalised_pair_gain(double k, std::size_t degree_i, std::size_t degree_j
   return k * 4.0 / static_cast<double>(degree_i + degree_j);
 }
 
-LocalFormation local_formation(const Formation& f, VehicleId self, GainNormalisation normalisation) {
+LocalFormation local_formation(const Formation& f, VehicleId self, GainNormalisation normalisation,
+                               const BendingParams& bending) {
   LocalFormation local;
   local.self = self;
   local.gains = f.gains;
@@ -53,6 +54,9 @@ LocalFormation local_formation(const Formation& f, VehicleId self, GainNormalisa
   }
   std::sort(local.constrained.begin(), local.constrained.end(),
             [](const ConstrainedNeighbour& a, const ConstrainedNeighbour& b) { return a.id < b.id; });
+  local.bending = straight_triples_of(f, self, bending);
+  local.bending_saturation = bending.saturation_m;
+  local.bending_trust = bending.trust;
   if (local.is_leader) {
     local.goal_distance = 0.0;  // L_1gd = 0 (note after eq. 21)
   } else {

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "core/formation_bending.hpp"
 #include "core/potential_field.hpp"
 
 namespace swarm {
@@ -78,6 +79,12 @@ struct LocalFormation {
   std::vector<ConstrainedNeighbour> constrained;  // sorted by id
   PairGains gains;     // K (as given: the goal term's gain) and b of eq. (17)
   double collision_avoidance_distance = 1.0;
+  // Straight triples with this vehicle (core/formation_bending.hpp): the
+  // bending term across rows. Empty for a formation with no straight row
+  // (the paper's delta) or with the term switched off.
+  std::vector<BendingTriple> bending;
+  double bending_saturation = 0.5;  // m, BendingParams::saturation_m
+  double bending_trust = 0.25;      // BendingParams::trust
 };
 
 // RMS distance error (m) of the best planar layout up to which a formation
@@ -86,7 +93,8 @@ struct LocalFormation {
 constexpr double kPlanarRealisabilityTolerance = 0.01;
 
 LocalFormation local_formation(const Formation& formation, VehicleId self,
-                               GainNormalisation normalisation = GainNormalisation::kDegree);
+                               GainNormalisation normalisation = GainNormalisation::kDegree,
+                               const BendingParams& bending = {});
 
 // Structural problems with a formation, as human-readable messages naming the
 // problem; empty when valid. `known_vehicles` (if non-empty) must contain every member.

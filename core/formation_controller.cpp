@@ -8,6 +8,16 @@ ForceBreakdown total_force(const Vec2& self, const std::vector<Neighbour>& neigh
                            const std::optional<Vec2>& goal, const std::vector<Obstacle>& obstacles,
                            const ObstacleGains& obstacle_gains) {
   ForceBreakdown out;
+  // Positions of the cooperative vehicles by id, for the bending term (a
+  // triple's ends need not be formation neighbours, core/formation_bending.hpp).
+  std::vector<std::pair<VehicleId, const Vec2*>> at;
+  if (!local.bending.empty() && !local.is_leader) {
+    at.reserve(neighbours.size() + 1);
+    at.emplace_back(local.self, &self);
+    for (const Neighbour& n : neighbours)
+      if (n.cooperative && n.id != local.self) at.emplace_back(n.id, &n.position);
+    std::sort(at.begin(), at.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
   for (const Neighbour& n : neighbours) {
     if (n.id == local.self) continue;
     const auto edge = std::lower_bound(local.constrained.begin(), local.constrained.end(), n.id,
@@ -20,9 +30,20 @@ ForceBreakdown total_force(const Vec2& self, const std::vector<Neighbour>& neigh
       out.avoidance += avoidance_force(self, n.position, local.collision_avoidance_distance, local.gains);
     }
   }
+  auto where = [&at](VehicleId id) -> const Vec2* {
+    const auto it = std::lower_bound(at.begin(), at.end(), id, [](const auto& e, VehicleId v) { return e.first < v; });
+    return it != at.end() && it->first == id ? it->second : nullptr;
+  };
+  // `at` is empty for the leader: it takes no share (core/formation_bending.hpp).
+  if (!at.empty())
+    for (const BendingTriple& t : local.bending) {
+      const Vec2 *m = where(t.m), *j = where(t.j), *k = where(t.k);
+      if (m && j && k)
+        out.bending += bending_force(local.self, t, *m, *j, *k, local.bending_saturation, local.bending_trust);
+    }
   if (goal && local.goal_distance) out.goal = goal_force(self, *goal, *local.goal_distance, local.gains);  // (20)-(22)
   for (const Obstacle& o : obstacles) out.obstacle += obstacle_force(self, o, obstacle_gains);  // (25)
-  out.total = out.formation + out.avoidance + out.goal + out.obstacle;                      // (26)
+  out.total = out.formation + out.avoidance + out.bending + out.goal + out.obstacle;  // (26) and bending
   return out;
 }
 

@@ -25,6 +25,9 @@ struct ControllerConfig {
   // How K_ij scales with the formation's graph (core/formation.hpp,
   // docs/formation_stability.md); the identity for the paper's delta.
   GainNormalisation gain_normalisation = GainNormalisation::kDegree;
+  // Stiffness across straight rows of vehicles (core/formation_bending.hpp,
+  // docs/safety.md); inactive for formations without one (the paper's delta).
+  BendingParams bending;
   double altitude_setpoint = 1.0;   // z_d of eq. (27), m
   VehicleParams vehicle;            // m, g the laws assume
 };
@@ -45,6 +48,7 @@ struct PairError {
 struct ForceBreakdown {
   Vec2 formation = Vec2::Zero();  // sum of f_ij over constrained cooperative neighbours (19)
   Vec2 avoidance = Vec2::Zero();  // repulsion from unconstrained or lost neighbours
+  Vec2 bending = Vec2::Zero();    // across straight rows (core/formation_bending.hpp)
   Vec2 goal = Vec2::Zero();       // f_ig (20)-(22)
   Vec2 obstacle = Vec2::Zero();   // sum of clamped F_rep (25)
   Vec2 total = Vec2::Zero();      // F_i of eq. (26); after agent_cycle: filtered by the safety layer

@@ -2,6 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <complex>
+#include <limits>
+
 namespace swarm {
 
 double critical_stiffness(const NestedSaturationParams& position) {
@@ -20,7 +23,7 @@ double critical_stiffness(const NestedSaturationParams& position) {
 }
 
 Eigen::MatrixXd formation_stiffness(const Formation& f, const std::map<VehicleId, Vec2>& layout,
-                                    GainNormalisation normalisation) {
+                                    GainNormalisation normalisation, const BendingParams& bending) {
   std::map<VehicleId, Eigen::Index> index;
   for (const auto& [id, p] : layout) index.emplace(id, static_cast<Eigen::Index>(index.size()));
   const Eigen::Index n = static_cast<Eigen::Index>(index.size());
@@ -41,6 +44,15 @@ Eigen::MatrixXd formation_stiffness(const Formation& f, const std::map<VehicleId
     add_block(i, j, -b);
     add_block(j, i, -b);
   }
+  for (const BendingTriple& t : straight_triples(f, bending)) {
+    // Hessian of V_t at e_t = 0: K_t a_r a_s (I - u u^T) for the vehicles r, s of the triple.
+    const Vec2 u = (layout.at(t.k) - layout.at(t.j)).normalized();
+    const Eigen::Matrix2d across = Eigen::Matrix2d::Identity() - u * u.transpose();
+    const std::pair<VehicleId, double> a[3] = {{t.m, 1.0}, {t.j, -(1.0 - t.lambda)}, {t.k, -t.lambda}};
+    for (const auto& [r, ar] : a)
+      if (r != f.leader)  // the leader takes no share (core/formation_bending.hpp)
+        for (const auto& [q, aq] : a) add_block(index.at(r), index.at(q), t.k_gain * ar * aq * across);
+  }
   const Vec2 goal = layout.at(f.leader);
   for (const auto& [id, i] : index) {
     const LocalFormation local = local_formation(f, id, normalisation);
@@ -55,10 +67,40 @@ Eigen::MatrixXd formation_stiffness(const Formation& f, const std::map<VehicleId
   return s;
 }
 
-double max_stiffness(const Formation& f, const std::map<VehicleId, Vec2>& layout, GainNormalisation normalisation) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(formation_stiffness(f, layout, normalisation),
-                                                               Eigen::EigenvaluesOnly);
-  return solver.eigenvalues().maxCoeff();
+double max_stiffness(const Formation& f, const std::map<VehicleId, Vec2>& layout, GainNormalisation normalisation,
+                     const BendingParams& bending) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(formation_stiffness(f, layout, normalisation, bending), false);
+  return solver.eigenvalues().real().maxCoeff();
+}
+
+double max_pole_real_part(const Formation& f, const std::map<VehicleId, Vec2>& layout, GainNormalisation normalisation,
+                          const BendingParams& bending, const NestedSaturationParams& position) {
+  const auto& k = position.gains;
+  double e1 = 0, e2 = 0, e3 = 0, e4 = 1;
+  for (int i = 0; i < 4; ++i) {
+    e1 += k[i];
+    e4 *= k[i];
+    for (int j = i + 1; j < 4; ++j) {
+      e2 += k[i] * k[j];
+      for (int l = j + 1; l < 4; ++l) e3 += k[i] * k[j] * k[l];
+    }
+  }
+  const Eigen::EigenSolver<Eigen::MatrixXd> modes(formation_stiffness(f, layout, normalisation, bending), false);
+  double worst = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index m = 0; m < modes.eigenvalues().size(); ++m) {
+    const std::complex<double> lambda = modes.eigenvalues()(m);
+    if (std::abs(lambda) < 1e-9) continue;  // the free rotation about the goal
+    // Companion matrix of s^4 + e1 s^3 + e2 s^2 + e3 s + lambda e4.
+    Eigen::Matrix4cd c = Eigen::Matrix4cd::Zero();
+    c(0, 0) = -e1;
+    c(0, 1) = -e2;
+    c(0, 2) = -e3;
+    c(0, 3) = -lambda * e4;
+    c(1, 0) = c(2, 1) = c(3, 2) = 1.0;
+    const Eigen::ComplexEigenSolver<Eigen::Matrix4cd> poles(c, false);
+    worst = std::max(worst, poles.eigenvalues().real().maxCoeff());
+  }
+  return worst;
 }
 
 }  // namespace swarm

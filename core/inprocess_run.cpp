@@ -15,7 +15,7 @@ RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
   std::map<VehicleId, LocalFormation> local;
   auto rebuild_local = [&] {
     local.clear();
-    for (VehicleId id : ids) local[id] = local_formation(mission.formation, id, sc.controller.gain_normalisation);
+    for (VehicleId id : ids) local[id] = local_formation(mission.formation, id, sc.controller.gain_normalisation, sc.controller.bending);
   };
   rebuild_local();
 

@@ -394,7 +394,7 @@ void parse_controller(const YAML::Node& c, Scenario& s) {
   ControllerConfig& cc = s.controller;
   if (c) {
     check_keys(c, "controller", {"altitude_setpoint_m", "nested_saturation", "altitude", "yaw", "obstacle",
-                                 "vehicle_barrier", "safety", "gain_normalisation"});
+                                 "vehicle_barrier", "safety", "gain_normalisation", "bending"});
     cc.altitude_setpoint = get_positive(c, "altitude_setpoint_m", "controller", cc.altitude_setpoint);
     if (c["nested_saturation"]) parse_saturation(c["nested_saturation"], "controller.nested_saturation", cc.position);
     if (const YAML::Node a = c["altitude"]) {
@@ -419,6 +419,18 @@ void parse_controller(const YAML::Node& c, Scenario& s) {
     if (c["vehicle_barrier"])
       fail("controller.vehicle_barrier", "was removed; separation is kept by controller.safety (docs/safety.md)");
     if (c["safety"]) parse_safety(c["safety"], "controller.safety", cc.safety);
+    if (const YAML::Node b = c["bending"]) {
+      const std::string path = "controller.bending";
+      check_keys(b, path, {"enabled", "gain", "saturation_m", "trust", "collinear_tolerance"});
+      cc.bending.enabled = get<bool>(b, "enabled", path, cc.bending.enabled);
+      cc.bending.gain = get_positive(b, "gain", path, cc.bending.gain);
+      cc.bending.saturation_m = get_positive(b, "saturation_m", path, cc.bending.saturation_m);
+      cc.bending.trust = get_positive(b, "trust", path, cc.bending.trust);
+      cc.bending.collinear_tolerance = get_positive(b, "collinear_tolerance", path, cc.bending.collinear_tolerance);
+      // Above 1e-2 the corners of a 30-gon would count as straight and be pulled flat.
+      if (!(cc.bending.collinear_tolerance <= 1e-2))
+        fail(join(path, "collinear_tolerance"), "must be <= 0.01 (a relative slack in L_jm + L_mk = L_jk)");
+    }
     const std::string norm = get<std::string>(c, "gain_normalisation", "controller", "degree");
     if (norm == "degree") cc.gain_normalisation = GainNormalisation::kDegree;
     else if (norm == "none") cc.gain_normalisation = GainNormalisation::kNone;

@@ -33,6 +33,8 @@ swarm_unit_test(test_run_summary SOURCES test_run_summary.cpp DEPS run_recorder 
 swarm_unit_test(test_formation_stability SOURCES test_formation_stability.cpp DEPS swarm::formation_stability swarm::safety_filter)
 swarm_unit_test(test_safety_filter SOURCES test_safety_filter.cpp DEPS swarm::safety_filter swarm::inprocess_run swarm::scenario swarm::campaign swarm::world)
 swarm_unit_test(test_campaign SOURCES test_campaign.cpp DEPS swarm::campaign)
+swarm_unit_test(test_bending_flight SOURCES test_bending_flight.cpp DEPS swarm::inprocess_run swarm::scenario LABEL closedloop)
+swarm_unit_test(test_formation_bending SOURCES test_formation_bending.cpp DEPS swarm::formation swarm::formation_controller swarm::formation_stability)
 swarm_unit_test(test_formation_redeal SOURCES test_formation_redeal.cpp DEPS swarm::formation)
 swarm_unit_test(test_slot_assignment SOURCES test_slot_assignment.cpp DEPS swarm::formation swarm::formation_metrics swarm::scenario)
 

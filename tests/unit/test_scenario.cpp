@@ -373,6 +373,29 @@ TEST(ScenarioStart, SafetyAndNormalisationAreReadAndChecked) {
   EXPECT_THROW(parse_scenario(two_vehicles("2, 0, 0", "controller: {safety: {braking_deceleration_m_s2: -1}}")), ScenarioError);
 }
 
+TEST(ScenarioStart, BendingIsOnByDefaultReadAndChecked) {
+  const Scenario d = parse_scenario(two_vehicles("2, 0, 0"));
+  EXPECT_TRUE(d.controller.bending.enabled);
+  EXPECT_DOUBLE_EQ(d.controller.bending.gain, 2.0);
+  const Scenario s = parse_scenario(two_vehicles(
+      "2, 0, 0", "controller: {bending: {enabled: false, gain: 1.5, saturation_m: 0.3, trust: 0.5, collinear_tolerance: 1e-5}}"));
+  EXPECT_FALSE(s.controller.bending.enabled);
+  EXPECT_DOUBLE_EQ(s.controller.bending.gain, 1.5);
+  EXPECT_DOUBLE_EQ(s.controller.bending.saturation_m, 0.3);
+  EXPECT_DOUBLE_EQ(s.controller.bending.trust, 0.5);
+  EXPECT_DOUBLE_EQ(s.controller.bending.collinear_tolerance, 1e-5);
+  for (const char* bad : {"{gain: 0}", "{gain: -1}", "{gain: .nan}", "{saturation_m: 0}", "{trust: -0.1}",
+                          "{collinear_tolerance: 0.5}", "{collinear_tolerance: 0}", "{stiffness: 1}", "{enabled: maybe}"}) {
+    SCOPED_TRACE(bad);
+    try {
+      parse_scenario(two_vehicles("2, 0, 0", std::string("controller: {bending: ") + bad + "}"), "<test>");
+      FAIL() << "accepted";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find("controller.bending"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ScenarioStart, AnObstacleAddedOnAFlyingVehicleIsRefused) {
   Scenario sc = parse_scenario(two_vehicles("2, 0, 0"));
   Mission m = mission_from_scenario(sc);
