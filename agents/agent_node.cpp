@@ -152,7 +152,9 @@ void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<Vehi
     st.state_tick(s.tick());
     st.sim_time(s.sim_time());
     st.force(dds::to_msg(r.forces.total));
-    st.formation_force(dds::to_msg(Vec2(r.forces.formation + r.forces.avoidance)));
+    // The inter-vehicle part of F_i: pair forces, avoidance and the bending
+    // term across straight rows (core/formation_bending.hpp).
+    st.formation_force(dds::to_msg(Vec2(r.forces.formation + r.forces.avoidance + r.forces.bending)));
     st.goal_force(dds::to_msg(r.forces.goal));
     st.obstacle_force(dds::to_msg(r.forces.obstacle));
     st.thrust(r.command.thrust);
