@@ -167,9 +167,16 @@ async function freeSpot(page, clearance, avoidSegment) {
     }
     await sleep(200);  // the console message of that 400 comes after the answer
     expectRejection = false;
-    // An obstacle added from the page appears in GET /api/mission.
+    // An obstacle added from the page appears in GET /api/mission. The view
+    // may have moved since the refused click (the page's layout changed with
+    // its message; seen once beside a loaded suite: the point was 53 px above
+    // the window): hold it again and choose the spot in the view as it is now.
     await page.$eval("#radius", (e) => { e.value = "0.4"; });
     await page.evaluate(() => { window.dashboard.lastMessage = ""; });
+    await holdView(page);
+    const spot = await freeSpot(page, 2.5, [centroid[0], centroid[1], goal.x, goal.y]);
+    if (spot) Object.assign(obstacle, spot);
+    result.obstacle_clicked = obstacle;
     await clickWorld(page, obstacle.x, obstacle.y);
     if (!await waitFor(page, () => (window.dashboard.lastMessage || "").startsWith("applied"), null, 45000, "the obstacle to be applied"))
       failures.push(`the page says: ${await page.evaluate(() => window.dashboard.lastMessage)}`);

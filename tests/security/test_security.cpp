@@ -288,6 +288,12 @@ class LoopbackCapture {
     }
     timeval tv{0, 100000};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    // Every loopback frame of the machine passes this socket (the other tests'
+    // swarms too); with the default ~200 KB buffer a loaded suite overflowed it
+    // once and the plain flight's goal datagrams were among those dropped. As
+    // root (this test needs it anyway) the buffer may exceed rmem_max.
+    const int buffer_bytes = 32 << 20;
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &buffer_bytes, sizeof buffer_bytes);
     thread_ = std::thread([this] { loop(); });
   }
   ~LoopbackCapture() { stop(); }
