@@ -80,12 +80,6 @@ std::map<VehicleId, std::size_t> neighbour_counts(const Formation& f) {
   return count;
 }
 
-std::size_t max_neighbours(const Formation& f) {
-  std::size_t m = 0;
-  for (const auto& [id, c] : neighbour_counts(f)) m = std::max(m, c);
-  return m;
-}
-
 Formation from_distances(const std::vector<VehicleId>& members, const std::vector<FormationEdge>& edges) {
   Formation f;
   f.members = members;
@@ -347,7 +341,9 @@ TEST(MakeShape, SparseKeepsNeighbourCountsSmall) {
     SCOPED_TRACE(shape);
     const Formation f = make_shape(shape, ids(37), 1, {2.0, Density::kSparse});
     EXPECT_LE(max_follower_neighbours(f), 13u);
-    if (shape != "line") EXPECT_EQ(neighbour_counts(f).at(1), 36u);
+    if (shape != "line") {
+      EXPECT_EQ(neighbour_counts(f).at(1), 36u);
+    }
   }
 }
 
