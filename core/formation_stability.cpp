@@ -6,19 +6,33 @@
 #include <limits>
 
 namespace swarm {
+namespace {
 
-double critical_stiffness(const NestedSaturationParams& position) {
-  const auto& k = position.gains;
-  // Elementary symmetric polynomials of k1..k4: prod (s + k_i) = s^4 + e1 s^3 + e2 s^2 + e3 s + e4.
+// The linearised position loop's characteristic polynomial without the
+// formation: prod (s + k_i) = s^4 + e1 s^3 + e2 s^2 + e3 s + e4 (elementary
+// symmetric polynomials of k1..k4).
+struct LoopPolynomial {
   double e1 = 0, e2 = 0, e3 = 0, e4 = 1;
+};
+
+LoopPolynomial loop_polynomial(const NestedSaturationParams& position) {
+  const auto& k = position.gains;
+  LoopPolynomial p;
   for (int i = 0; i < 4; ++i) {
-    e1 += k[i];
-    e4 *= k[i];
+    p.e1 += k[i];
+    p.e4 *= k[i];
     for (int j = i + 1; j < 4; ++j) {
-      e2 += k[i] * k[j];
-      for (int l = j + 1; l < 4; ++l) e3 += k[i] * k[j] * k[l];
+      p.e2 += k[i] * k[j];
+      for (int l = j + 1; l < 4; ++l) p.e3 += k[i] * k[j] * k[l];
     }
   }
+  return p;
+}
+
+}  // namespace
+
+double critical_stiffness(const NestedSaturationParams& position) {
+  const auto [e1, e2, e3, e4] = loop_polynomial(position);
   return e3 * (e1 * e2 - e3) / (e1 * e1 * e4);
 }
 
@@ -75,16 +89,7 @@ double max_stiffness(const Formation& f, const std::map<VehicleId, Vec2>& layout
 
 double max_pole_real_part(const Formation& f, const std::map<VehicleId, Vec2>& layout, GainNormalisation normalisation,
                           const BendingParams& bending, const NestedSaturationParams& position) {
-  const auto& k = position.gains;
-  double e1 = 0, e2 = 0, e3 = 0, e4 = 1;
-  for (int i = 0; i < 4; ++i) {
-    e1 += k[i];
-    e4 *= k[i];
-    for (int j = i + 1; j < 4; ++j) {
-      e2 += k[i] * k[j];
-      for (int l = j + 1; l < 4; ++l) e3 += k[i] * k[j] * k[l];
-    }
-  }
+  const auto [e1, e2, e3, e4] = loop_polynomial(position);
   const Eigen::EigenSolver<Eigen::MatrixXd> modes(formation_stiffness(f, layout, normalisation, bending), false);
   double worst = -std::numeric_limits<double>::infinity();
   for (Eigen::Index m = 0; m < modes.eigenvalues().size(); ++m) {
