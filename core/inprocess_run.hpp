@@ -18,7 +18,7 @@ namespace swarm {
 
 struct InProcessOptions {
   double duration_s = -1;          // < 0: the scenario's run.duration_s
-  bool stop_when_settled = false;  // end once ConvergenceDetector says settled
+  bool stop_when_settled = false;  // end once settled, after the scenario's last timeline event
   int record_every_ticks = 1;      // keep every n-th tick's sample (0: none)
   // Latency and loss in simulated time (core/link_faults.hpp), as sim_world's
   // --state-faults / --command-faults apply them in lockstep. Either given

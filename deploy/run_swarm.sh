@@ -12,7 +12,8 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
 
   --clock lockstep|realtime   simulator clock (default lockstep: deterministic, fast)
   --duration S                simulated seconds (default: the scenario's run.duration_s)
-  --until-settled             end as soon as the formation settled (exit 3 if not by --duration)
+  --until-settled             end as soon as the formation settled after the scenario's last timeline
+                              event (exit 3 if not by --duration)
   --domain N                  DDS domain id 0..232 (default: $SWARM_DOMAIN or 0)
   --transport local|udp|lan   DDS transport (default local: UDP on 127.0.0.1 only;
                               lan: UDP only on all interfaces, multicast discovery)

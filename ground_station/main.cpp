@@ -177,7 +177,7 @@ void add_record_command(CLI::App& app, RecordCommand& r) {
   r.app->add_option("--run-dir", ro.run_dir, "exact run directory (default: <out>/<scenario>-<date>-<time>-<pid>)");
   r.app->add_option("--out", ro.out_base, "base directory for run directories")->capture_default_str();
   r.app->add_option("--duration", ro.duration_s, "stop after this many simulated seconds; 0 = until Ctrl-C")->check(CLI::NonNegativeNumber)->capture_default_str();
-  r.app->add_flag("--until-settled", ro.until_settled, "stop once settled (scenario run.settle_tolerance_m held run.settle_hold_s); with --duration, exit 3 if not settled by then");
+  r.app->add_flag("--until-settled", ro.until_settled, "stop once settled (scenario run.settle_tolerance_m held run.settle_hold_s), not before the scenario's last timeline event; with --duration, exit 3 if not settled by then");
   r.app->add_option("--live", ro.live_interval_s, "simulated seconds between live lines")->check(CLI::PositiveNumber)->capture_default_str();
   r.app->add_option("--idle-timeout", ro.idle_timeout_s, "stop after this many wall seconds without states: since the last state, or since the start while no simulator is found (0 = never)")->check(CLI::NonNegativeNumber)->capture_default_str();
   r.app->add_option("--publish-mission", ro.publish_mission, "auto: publish the scenario's mission only if none is running")

@@ -221,6 +221,27 @@ TEST(SwarmProcesses, LauncherAutoLayoutBatchesLockstepAndSaysSo) {
       << read_text(dir + "/bad.log");
 }
 
+// --until-settled ends a run only after the scenario's last timeline event:
+// ring_5_obstacles settles on its first goal at ~40 s, its goal moves at
+// 60 s; the run must fly to the second goal, not stop at the first.
+TEST(SwarmProcesses, LauncherUntilSettledWaitsForTheTimelinesLastEvent) {
+  const std::string dir = scratch_dir("launcher_until_settled_timeline");
+  Process launcher({"/bin/bash", source_dir() + "/deploy/run_swarm.sh", scenario("ring_5_obstacles.yaml"), "--until-settled",
+                    "--agents-per-process", "auto", "--domain", "98", "--run-dir", dir + "/run", "--build-dir", build_dir(),
+                    "--quiet"},
+                   dir + "/launcher.log");
+  ASSERT_EQ(launcher.wait(180.0), 0) << read_text(dir + "/launcher.log");
+  const auto s = read_json(dir + "/run/summary.json");
+  EXPECT_TRUE(s["settled"].get<bool>());
+  EXPECT_GT(s["end_time_s"].get<double>(), 60.0) << "stopped before the goal change at 60 s";
+  EXPECT_LT(s["goal_error_m"].get<double>(), 0.05);
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_GT(s["min_pair_separation_m"].get<double>(), 0.3) << "the collision distance";
+  // The mission's last goal is the timeline's (6, -6).
+  const std::string mission = read_text(dir + "/run/mission.csv");
+  EXPECT_NE(mission.find(",goal,2,6,-6,"), std::string::npos) << mission;
+}
+
 // Issue 12: the launcher's lockstep default publishes agent status every 10th
 // cycle, and the recorder keeps every one of them (and every tick).
 TEST(SwarmProcesses, LauncherLockstepStatusEveryTenthCycleIsRecordedWhole) {
