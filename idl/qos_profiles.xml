@@ -45,7 +45,11 @@
            repaired. Depth 64 batches = 1024 ticks, far more than a lockstep
            recorder may lag (kRecorderWindowTicks, idl/swarm.idl), so no batch a
            live recorder still needs leaves the history; keep-last, so a
-           realtime simulator never blocks on a slow reader. allocated_samples:
+           realtime simulator never blocks on a slow reader. Transient-local:
+           a recorder whose side of the match completes after the first
+           batches went out (seen beside a CPU hog: a Cyclone DDS recorder
+           missed ticks 0-127, the window let the simulator run on before it
+           had acknowledged anything) gets them from this history. allocated_samples:
            payloads reserved up front at the type's maximum size (16 states of
            256 vehicles, ~0.5 MB each); the pool grows on demand. -->
       <topic>
@@ -54,7 +58,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
@@ -110,7 +114,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
     </data_reader>
 

@@ -190,7 +190,7 @@ void SimWorldNode::on_recorder_ack(const msg::RecorderAck& a, const dds::fdds::I
   if (a.world_epoch() != epoch_) return;  // meant for an earlier simulator
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    RecorderSlot& slot = recorders_.try_emplace(recorder, RecorderSlot{false, 0, false, current_tick_.load()}).first->second;
+    RecorderSlot& slot = recorders_.try_emplace(recorder, joining_recorder()).first->second;
     const bool was_behind = recorder_behind_locked(slot, current_tick_.load());
     if (!slot.acked_any || a.tick() > slot.tick) slot.tick = a.tick();
     slot.acked_any = true;
@@ -213,7 +213,7 @@ void SimWorldNode::on_recorder_writer(const dds::fdds::InstanceHandle_t& recorde
     // Logged: a recorder that silently leaves the lockstep set is otherwise
     // visible only as holes in its record.
     if (alive) {
-      if (recorders_.try_emplace(recorder, RecorderSlot{false, 0, false, current_tick_.load()}).second)
+      if (recorders_.try_emplace(recorder, joining_recorder()).second)
         spdlog::info("a recorder joined at tick {}: waiting for its acknowledgements", current_tick_.load());
     } else if (recorders_.erase(recorder) > 0) {
       spdlog::info("a recorder left or lost liveliness at tick {}: no longer waited for", current_tick_.load());

@@ -98,6 +98,9 @@ class SimWorldNode {
   // than msg::kRecorderWindowTicks; sets outstanding_ (mutex_ held).
   bool tick_answered_locked();
   static bool recorder_behind_locked(const RecorderSlot& slot, std::uint64_t tick);  // waited for at `tick`
+  // A recorder first seen now (its match or its first ack, whichever comes
+  // first): its window counts from the current tick.
+  RecorderSlot joining_recorder() const { return RecorderSlot{false, 0, false, current_tick_.load()}; }
   void wait_for_recorders_at_end();       // every recorder acknowledged every batch (bounded wait)
   // A listener's answer to `answered_tick`: counts it down once per slot and
   // tick; true when it was the last outstanding one (wake the tick thread).

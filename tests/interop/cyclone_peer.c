@@ -332,11 +332,11 @@ int main(int argc, char **argv) {
   printf("cyclone: domain %d, state topic %s, type %s\n", o.domain, t_state.topic_name, t_state.type_name);
 
   /* Streams: best-effort, volatile (swarm_stream_*); as a recorder (--ack)
-   * the batch reader is reliable and keep-all like the recorder's
-   * (swarm_batch_reader): the simulator no longer waits for every tick's
+   * the batch reader is reliable, transient-local and keep-all like the
+   * recorder's (swarm_batch_reader: a late match still gets the first batches): the simulator no longer waits for every tick's
    * acknowledgement, so a lost sample is repaired by DDS, not by a resend.
    * Mission and world info: reliable, transient-local, depth 1 (swarm_mission_*). */
-  const dds_entity_t state_reader = make_reader(pp, make_topic(pp, &t_state), qos_of(o.ack, false, 0, true, false));
+  const dds_entity_t state_reader = make_reader(pp, make_topic(pp, &t_state), qos_of(o.ack, o.ack, 0, true, false));
   const dds_entity_t status_reader = make_reader(pp, make_topic(pp, &t_status), qos_of(false, false, 0, true, false));
   const dds_entity_t goal_topic = make_topic(pp, &t_goal);
   const dds_entity_t goal_reader = make_reader(pp, goal_topic, qos_of(true, true, 1, false, false));
