@@ -45,11 +45,13 @@
            repaired. Depth 64 batches = 1024 ticks, far more than a lockstep
            recorder may lag (kRecorderWindowTicks, idl/swarm.idl), so no batch a
            live recorder still needs leaves the history; keep-last, so a
-           realtime simulator never blocks on a slow reader. Transient-local:
-           a recorder whose side of the match completes after the first
-           batches went out (seen beside a CPU hog: a Cyclone DDS recorder
-           missed ticks 0-127, the window let the simulator run on before it
-           had acknowledged anything) gets them from this history. allocated_samples:
+           realtime simulator never blocks on a slow reader. Transient-local,
+           for a reader that asks for it: a Cyclone DDS volatile reader whose
+           side of the match completes after the first batches went out starts
+           at the writer's newest batch (seen beside a CPU hog: the Cyclone
+           recorder missed ticks 0-127, the window let the simulator run on
+           before it had acknowledged anything); transient-local, it gets them
+           from this history. allocated_samples:
            payloads reserved up front at the type's maximum size (16 states of
            256 vehicles, ~0.5 MB each); the pool grows on demand. -->
       <topic>
@@ -107,14 +109,21 @@
     <data_reader profile_name="swarm_batch_reader">
       <!-- A recorder's swarm/state_batch: reliable and keep-all, so every
            batch arrives, in order; a full history (the recorder's DDS thread
-           moves samples out at once) refuses a sample, which the writer resends. -->
+           moves samples out at once) refuses a sample, which the writer resends.
+           Volatile: a recorder records from the moment it joined, not the
+           writer's last 1024 ticks before it (a second recorder started
+           while the swarm flies, Robustness.KilledGroundStation...). A
+           recorder the simulator waited for still has tick 0 when its side
+           of the match completes late: a Fast DDS reader asks for every
+           batch of the first heartbeat's range, and the writer keeps, for a
+           reader it had matched, every batch written since. -->
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos><max_samples>64</max_samples><max_samples_per_instance>64</max_samples_per_instance><allocated_samples>2</allocated_samples></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
 

@@ -332,8 +332,11 @@ int main(int argc, char **argv) {
   printf("cyclone: domain %d, state topic %s, type %s\n", o.domain, t_state.topic_name, t_state.type_name);
 
   /* Streams: best-effort, volatile (swarm_stream_*); as a recorder (--ack)
-   * the batch reader is reliable, transient-local and keep-all like the
-   * recorder's (swarm_batch_reader: a late match still gets the first batches): the simulator no longer waits for every tick's
+   * the batch reader is reliable and keep-all like the recorder's
+   * (swarm_batch_reader) and transient-local where that one is volatile: a
+   * Cyclone volatile reader whose side of the match completes late starts at
+   * the writer's newest batch, and this recorder must have tick 0; the
+   * writer keeps 64 batches for it. The simulator no longer waits for every tick's
    * acknowledgement, so a lost sample is repaired by DDS, not by a resend.
    * Mission and world info: reliable, transient-local, depth 1 (swarm_mission_*). */
   const dds_entity_t state_reader = make_reader(pp, make_topic(pp, &t_state), qos_of(o.ack, o.ack, 0, true, false));
