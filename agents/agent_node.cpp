@@ -57,10 +57,18 @@ AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, cons
   status_writer_ = std::make_unique<dds::Writer<msg::AgentStatus, msg::AgentStatusPubSubType>>(
       *participant_, msg::kTopicAgentStatus, msg::kQosStreamWriter);
   agents_.resize(options_.ids.size());
+  std::vector<std::string> partitions;
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     agents_[i].id = options_.ids[i];
-    agents_[i].writer = std::make_unique<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>>(
-        *participant_, msg::kTopicCommand, msg::kQosStreamWriter, msg::command_partition(agents_[i].id));
+    partitions.push_back(msg::command_partition(agents_[i].id));
+  }
+  if (agents_.size() == 1) {
+    agents_[0].writer = std::make_unique<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>>(
+        *participant_, msg::kTopicCommand, msg::kQosStreamWriter, partitions[0]);
+  } else {
+    batch_writer_ = std::make_unique<dds::Writer<msg::CommandBatch, msg::CommandBatchPubSubType>>(
+        *participant_, msg::kTopicCommandBatch, msg::kQosStreamWriter, partitions);
+    batch_.commands().reserve(agents_.size());
   }
   mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, known, scenario_.world.limits,
                                                              [this] { state_cv_.notify_all(); });
@@ -142,12 +150,12 @@ void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<Vehi
   c.state_wall_stamp_ns(s.wall_stamp_ns());
   c.not_commanding(false);
   dds::to_msg(r.command, c);
-  a.writer->write(c);
+  a.command_pending = true;
   a.has_command = true;
   const double period = a.last_cycle_ns > 0 ? static_cast<double>(now_ns - a.last_cycle_ns) * 1e-9 : 0.0;
   a.last_cycle_ns = now_ns;
   if (options_.status_every > 0 && a.cycles++ % static_cast<std::uint64_t>(options_.status_every) == 0) {
-    msg::AgentStatus st;
+    msg::AgentStatus& st = a.pending_status;  // every field below is set each time
     st.vehicle_id(a.id);
     st.state_tick(s.tick());
     st.sim_time(s.sim_time());
@@ -161,7 +169,8 @@ void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<Vehi
     st.tau_theta(r.command.tau_theta);
     st.tau_phi(r.command.tau_phi);
     st.tau_psi(r.command.tau_psi);
-    std::vector<msg::FormationEdge> errors;
+    std::vector<msg::FormationEdge>& errors = st.formation_errors();
+    errors.clear();
     for (const auto& e : r.forces.errors) {
       if (errors.size() >= 64) break;
       msg::FormationEdge m;
@@ -170,15 +179,29 @@ void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<Vehi
       m.distance(e.error);
       errors.push_back(m);
     }
-    st.formation_errors(errors);
     st.loop_period(period);
     st.overruns(a.overruns);
     st.state_age(static_cast<double>(now_ns - s.wall_stamp_ns()) * 1e-9);
     st.neighbours_lost(r.neighbours_lost);
     st.samples_rejected(mission_listener_->rejected());
     st.failsafe_hold(false);
-    status_writer_->write(st);
+    a.status_pending = true;
   }
+}
+
+void AgentNode::send_pending() {
+  if (batch_writer_) {
+    auto& commands = batch_.commands();
+    commands.clear();
+    for (auto& a : agents_)
+      if (a.command_pending) commands.push_back(a.last_command), a.command_pending = false;
+    if (!commands.empty()) batch_writer_->write(batch_);
+  } else {
+    for (auto& a : agents_)
+      if (a.command_pending) a.writer->write(a.last_command), a.command_pending = false;
+  }
+  for (auto& a : agents_)
+    if (a.status_pending) status_writer_->write(a.pending_status), a.status_pending = false;
 }
 
 void AgentNode::publish_hold_status(Agent& a, const msg::SwarmState& last_state, std::int64_t now_ns) {
@@ -242,8 +265,8 @@ bool AgentNode::lockstep_cycle(const msg::SwarmState& s, bool may_wait) {
   const std::int64_t now = dds::wall_clock_ns();
   if (handled_any_ && s.tick() == handled_tick_) {
     // Retransmitted tick: our answer may have been lost; send it again.
-    for (auto& a : agents_)
-      if (a.has_command && a.last_command.state_tick() == s.tick()) a.writer->write(a.last_command);
+    for (auto& a : agents_) a.command_pending = a.has_command && a.last_command.state_tick() == s.tick();
+    send_pending();
     return true;
   }
   if (handled_any_ && s.tick() < handled_tick_) return true;  // stale sample
@@ -254,6 +277,7 @@ bool AgentNode::lockstep_cycle(const msg::SwarmState& s, bool may_wait) {
   } else {
     answer_views(s, now);
   }
+  send_pending();
   handled_tick_ = s.tick();
   handled_any_ = true;
   sim_time_ = s.sim_time();
@@ -293,7 +317,7 @@ void AgentNode::answer_not_commanding(Agent& a, const msg::SwarmState& s, std::i
   c.state_tick(s.tick());
   c.state_wall_stamp_ns(s.wall_stamp_ns());
   c.not_commanding(true);
-  a.writer->write(c);
+  a.command_pending = true;
   a.has_command = true;
   publish_hold_status(a, s, now);  // s: the latest state, as received
 }
@@ -327,6 +351,7 @@ void AgentNode::realtime_cycle(const msg::SwarmState* state, std::int64_t now_ns
   sim_time_ = s.sim_time();
   snapshot_ = dds::snapshots_from_msg(s);
   for (auto& a : agents_) cycle(a, s, snapshot_, now_ns);
+  send_pending();
 }
 
 int AgentNode::run(const std::atomic<bool>& stop) {

@@ -46,9 +46,14 @@ class AgentNode {
   struct Agent {
     VehicleId id = 0;
     LocalFormation formation;
+    // One vehicle per process: its own writer on kTopicCommand, in its
+    // vehicle's partition. Several: none (the process's batch writer).
     std::unique_ptr<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>> writer;
     msg::ControlCommand last_command;
     bool has_command = false;
+    bool command_pending = false;    // answered this cycle, not sent yet (send_pending)
+    msg::AgentStatus pending_status;  // reused: no allocation per cycle once flying
+    bool status_pending = false;
     std::uint64_t sequence = 0;
     std::uint64_t cycles = 0;
     std::uint64_t overruns = 0;  // written by the loop thread too: cycle_mutex_
@@ -64,6 +69,9 @@ class AgentNode {
   // Lockstep with simulated-time state faults: each agent acts on its view.
   void answer_views(const msg::SwarmState& state, std::int64_t now_ns);
   void answer_not_commanding(Agent& agent, const msg::SwarmState& state, std::int64_t now_ns);
+  // Sends this cycle's commands (one CommandBatch, or one ControlCommand per
+  // vehicle), then its statuses: the simulator's tick waits for the commands only.
+  void send_pending();
   void run_lockstep_step(const std::atomic<bool>& stop);
   bool lockstep_cycle(const msg::SwarmState& state, bool may_wait);  // false: needs the mission, may not wait
   void run_realtime_cycle(std::int64_t now_ns);
@@ -76,6 +84,9 @@ class AgentNode {
   std::unique_ptr<dds::Participant> participant_;
   std::vector<Agent> agents_;
   std::unique_ptr<dds::Writer<msg::AgentStatus, msg::AgentStatusPubSubType>> status_writer_;
+  // Several vehicles: their commands as one sample per cycle (idl/swarm.idl, kTopicCommandBatch).
+  std::unique_ptr<dds::Writer<msg::CommandBatch, msg::CommandBatchPubSubType>> batch_writer_;
+  msg::CommandBatch batch_;  // reused (cycle_mutex_)
   std::unique_ptr<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>> state_reader_;
   std::unique_ptr<dds::MissionListener> mission_listener_;
 

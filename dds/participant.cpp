@@ -266,15 +266,17 @@ fdds::Topic* Participant::create_topic_locked(const std::string& name, const std
   return t;
 }
 
-fdds::Publisher* Participant::publisher_for(const std::string& partition) {
-  if (partition.empty()) return publisher_;
+fdds::Publisher* Participant::publisher_for(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return publisher_;
+  std::string key;
+  for (const auto& name : partitions) key += (key.empty() ? "" : ",") + name;
   std::lock_guard<std::mutex> lock(mutex_);
-  fdds::Publisher*& p = partition_publishers_[partition];
+  fdds::Publisher*& p = partition_publishers_[key];
   if (!p) {
     fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
-    qos.partition().push_back(partition.c_str());
+    for (const auto& name : partitions) qos.partition().push_back(name.c_str());
     p = participant_->create_publisher(qos);
-    if (!p) throw DdsError("cannot create a DDS publisher in partition " + partition);
+    if (!p) throw DdsError("cannot create a DDS publisher in partition(s) " + key);
   }
   return p;
 }
@@ -298,15 +300,24 @@ std::optional<std::vector<std::string>> Participant::writer_partitions(const fdd
 
 fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::string& profile,
                                              fdds::DataWriterListener* listener, const std::string& partition) {
+  return create_writer(topic, profile, listener,
+                       partition.empty() ? std::vector<std::string>{} : std::vector<std::string>{partition});
+}
+
+fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::string& profile,
+                                             fdds::DataWriterListener* listener,
+                                             const std::vector<std::string>& partitions) {
   fdds::DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK)
     throw DdsError("unknown DataWriter QoS profile " + profile);
   qos.data_sharing().off();  // why: the transport comment in the constructor
   pin_representation(qos.representation());
-  fdds::DataWriter* w = publisher_for(partition)->create_datawriter(topic, qos, listener);
+  fdds::DataWriter* w = publisher_for(partitions)->create_datawriter(topic, qos, listener);
+  std::string where;
+  for (const auto& name : partitions) where += (where.empty() ? " in partition " : ", ") + name;
   if (!w && secured())
-    throw DdsError("not permitted to publish " + topic->get_name() + (partition.empty() ? "" : " in partition " + partition) +
-                   " with the credentials of " + options_.security_dir + " (its permissions.p7s)");
+    throw DdsError("not permitted to publish " + topic->get_name() + where + " with the credentials of " +
+                   options_.security_dir + " (its permissions.p7s)");
   if (!w) throw DdsError("cannot create writer on " + topic->get_name() + " with QoS profile " + profile);
   return w;
 }

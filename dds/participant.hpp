@@ -118,6 +118,10 @@ class Participant {
   // reader's may be a wildcard, e.g. "vehicle_*").
   fdds::DataWriter* create_writer(fdds::Topic* topic, const std::string& profile,
                                   fdds::DataWriterListener* listener = nullptr, const std::string& partition = "");
+  // A writer in several partitions at once (one publisher per set of names):
+  // an agent process's command batch sits in the partitions of its vehicles.
+  fdds::DataWriter* create_writer(fdds::Topic* topic, const std::string& profile, fdds::DataWriterListener* listener,
+                                  const std::vector<std::string>& partitions);
   fdds::DataReader* create_reader(fdds::Topic* topic, const std::string& profile,
                                   fdds::DataReaderListener* listener = nullptr, const std::string& partition = "");
   // The partitions a remote writer announced in discovery, by its handle
@@ -143,7 +147,7 @@ class Participant {
   fdds::Topic* create_topic_locked(const std::string& name, const std::string& type_name);
 
   class Directory;  // participant listener: remote writers' partitions
-  fdds::Publisher* publisher_for(const std::string& partition);
+  fdds::Publisher* publisher_for(const std::vector<std::string>& partitions);  // {}: the default one
   fdds::Subscriber* subscriber_for(const std::string& partition);
 
   ParticipantOptions options_;
@@ -166,6 +170,11 @@ class Writer : public fdds::DataWriterListener {
          const std::string& partition = "")
       : participant_(participant) {
     writer_ = participant_.create_writer(participant_.topic<PubSubType>(topic), profile, this, partition);
+  }
+  Writer(Participant& participant, const std::string& topic, const std::string& profile,
+         const std::vector<std::string>& partitions)
+      : participant_(participant) {
+    writer_ = participant_.create_writer(participant_.topic<PubSubType>(topic), profile, this, partitions);
   }
   ~Writer() override { participant_.delete_writer(writer_); }
   Writer(const Writer&) = delete;

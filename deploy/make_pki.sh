@@ -83,7 +83,7 @@ topic() {
 T_STATE="$(topic kTopicSwarmState)"; T_COMMAND="$(topic kTopicCommand)"; T_STATUS="$(topic kTopicAgentStatus)"
 T_GOAL="$(topic kTopicGoal)"; T_OBSTACLES="$(topic kTopicObstacles)"; T_FORMATION="$(topic kTopicFormation)"
 T_EVENT="$(topic kTopicWorldEvent)"; T_INFO="$(topic kTopicWorldInfo)"; T_ACK="$(topic kTopicRecorderAck)"
-T_BATCH="$(topic kTopicStateBatch)"
+T_BATCH="$(topic kTopicStateBatch)"; T_COMMAND_BATCH="$(topic kTopicCommandBatch)"
 P_PREFIX="$(topic kCommandPartitionPrefix)"; P_ALL="$(topic kCommandPartitionAll)"
 MISSION=("$T_GOAL" "$T_OBSTACLES" "$T_FORMATION")
 
@@ -218,7 +218,7 @@ recorder_rules() {
 make_identity sim_world
 {
   rule publish "" "$T_STATE" "$T_BATCH" "$T_EVENT" "$T_INFO" "${MISSION[@]}"
-  rule subscribe "$P_ALL" "$T_COMMAND"
+  rule subscribe "$P_ALL" "$T_COMMAND" "$T_COMMAND_BATCH"
   rule subscribe "" "$T_ACK" "${MISSION[@]}"
 } | write_permissions sim_world
 

@@ -72,7 +72,14 @@ SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
       *participant_, msg::kTopicCommand, msg::kQosStreamReader,
       [this](const msg::ControlCommand& c, const dds::fdds::SampleInfo& info) { on_command(c, info.publication_handle); },
       [this](int) { commands_cv_.notify_all(); },
-      [this](const dds::fdds::InstanceHandle_t& w, bool alive) { on_command_writer(w, alive); },
+      [this](const dds::fdds::InstanceHandle_t& w, bool alive) { on_command_writer(w, alive, false); },
+      msg::kCommandPartitionAll);
+  // Agent processes hosting several vehicles: one batch per process per tick.
+  command_batch_reader_ = std::make_unique<dds::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>>(
+      *participant_, msg::kTopicCommandBatch, msg::kQosStreamReader,
+      [this](const msg::CommandBatch& b, const dds::fdds::SampleInfo& info) { on_command_batch(b, info.publication_handle); },
+      [this](int) { commands_cv_.notify_all(); },
+      [this](const dds::fdds::InstanceHandle_t& w, bool alive) { on_command_writer(w, alive, true); },
       msg::kCommandPartitionAll);
   if (options_.clock == ClockMode::kLockstep) {
     recorder_ack_reader_ = std::make_unique<dds::Reader<msg::RecorderAck, msg::RecorderAckPubSubType>>(
@@ -89,80 +96,103 @@ SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
 SimWorldNode::~SimWorldNode() {
   // Readers first: their callbacks touch members declared after them.
   command_reader_.reset();
+  command_batch_reader_.reset();
   recorder_ack_reader_.reset();
   mission_listener_.reset();
 }
 
 void SimWorldNode::on_command(const msg::ControlCommand& c, const dds::fdds::InstanceHandle_t& writer) {
   const std::int64_t now = dds::wall_clock_ns();
+  bool wake;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = commands_.find(c.vehicle_id());
-    if (it == commands_.end()) return;  // not one of ours
-    // A command counts only from a writer in that vehicle's partition (the
-    // layout access control permits per agent, idl/swarm.idl).
-    const VehicleId writer_vehicle = vehicle_of_writer_locked(writer);
-    if (writer_vehicle != c.vehicle_id()) {
-      if (writer_vehicle == 0) {
-        ++commands_unverified_;  // its discovery data is not here yet: dropped like a lost sample
-      } else if (commands_foreign_++ == 0) {
-        spdlog::warn("refusing a command for vehicle {} from a writer outside partition {}{} (further ones are "
-                     "counted in the stats)", c.vehicle_id(), msg::kCommandPartitionPrefix, c.vehicle_id());
-      }
-      return;
-    }
-    CommandSlot& slot = it->second;
-    // A NaN or infinite input would make the vehicle's state non-finite for
-    // good (and every neighbour's command with it): refuse it like a lost
-    // sample, so a broken or hostile agent ends in failsafe, not in NaN.
-    if (!(std::isfinite(c.thrust()) && std::isfinite(c.tau_theta()) && std::isfinite(c.tau_phi()) &&
-          std::isfinite(c.tau_psi()))) {
-      if (slot.rejected++ == 0)
-        spdlog::warn("vehicle {}: refusing a command with a non-finite input (further ones are counted in the stats)",
-                     c.vehicle_id());
-      return;
-    }
-    // Newest answer wins; a late duplicate of an older tick is ignored.
-    if (slot.has_command && c.state_tick() < slot.latest.state_tick()) return;
-    slot.latest = c;
-    slot.has_command = true;
-    ++slot.received;
-    // Back once it answers a state published since it was lost. Not "the
-    // current tick": with every agent lost nothing is waited for, the ticks
-    // race ahead and no answer could ever be that fresh.
-    if (slot.lost && c.state_tick() > slot.lost_tick) {
-      slot.lost = false;
-      spdlog::info("agent {} answered again: rejoined", c.vehicle_id());
-      publish_agent_event(msg::EVENT_AGENT_JOINED, c.vehicle_id(), c.state_tick());
-    }
-    if (latencies_ms_.size() < 2'000'000 && c.state_wall_stamp_ns() > 0)
-      latencies_ms_.push_back(static_cast<float>(static_cast<double>(now - c.state_wall_stamp_ns()) * 1e-6));
-    // Lockstep: wake the tick thread once per tick, when the last awaited
-    // answer arrives, not once per command (each wake-up is a hand-off).
-    if (options_.clock != ClockMode::kLockstep || !count_answer_locked(slot.counted_tick, c.state_tick())) return;
+    ++command_samples_single_;
+    wake = accept_command_locked(c, command_writer_locked(writer, false), now);
   }
-  commands_cv_.notify_all();
+  if (wake) commands_cv_.notify_all();
 }
 
-VehicleId SimWorldNode::vehicle_of_writer_locked(const dds::fdds::InstanceHandle_t& writer) {
+void SimWorldNode::on_command_batch(const msg::CommandBatch& batch, const dds::fdds::InstanceHandle_t& writer) {
+  const std::int64_t now = dds::wall_clock_ns();
+  bool wake = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++command_samples_batch_;
+    const CommandWriter& w = command_writer_locked(writer, true);
+    for (const auto& c : batch.commands()) wake = accept_command_locked(c, w, now) || wake;
+  }
+  if (wake) commands_cv_.notify_all();  // once per batch
+}
+
+bool SimWorldNode::accept_command_locked(const msg::ControlCommand& c, const CommandWriter& writer,
+                                         std::int64_t now) {
+  auto it = commands_.find(c.vehicle_id());
+  if (it == commands_.end()) return false;  // not one of ours
+  // A command counts only from a writer in that vehicle's partition (the
+  // layout access control permits per agent, idl/swarm.idl).
+  if (std::find(writer.vehicles.begin(), writer.vehicles.end(), c.vehicle_id()) == writer.vehicles.end()) {
+    if (!writer.resolved) {
+      ++commands_unverified_;  // its discovery data is not here yet: dropped like a lost sample
+    } else if (commands_foreign_++ == 0) {
+      spdlog::warn("refusing a command for vehicle {} from a writer outside partition {}{} (further ones are "
+                   "counted in the stats)", c.vehicle_id(), msg::kCommandPartitionPrefix, c.vehicle_id());
+    }
+    return false;
+  }
+  CommandSlot& slot = it->second;
+  // A NaN or infinite input would make the vehicle's state non-finite for
+  // good (and every neighbour's command with it): refuse it like a lost
+  // sample, so a broken or hostile agent ends in failsafe, not in NaN.
+  if (!(std::isfinite(c.thrust()) && std::isfinite(c.tau_theta()) && std::isfinite(c.tau_phi()) &&
+        std::isfinite(c.tau_psi()))) {
+    if (slot.rejected++ == 0)
+      spdlog::warn("vehicle {}: refusing a command with a non-finite input (further ones are counted in the stats)",
+                   c.vehicle_id());
+    return false;
+  }
+  // Newest answer wins; a late duplicate of an older tick is ignored.
+  if (slot.has_command && c.state_tick() < slot.latest.state_tick()) return false;
+  slot.latest = c;
+  slot.has_command = true;
+  ++slot.received;
+  // Back once it answers a state published since it was lost. Not "the
+  // current tick": with every agent lost nothing is waited for, the ticks
+  // race ahead and no answer could ever be that fresh.
+  if (slot.lost && c.state_tick() > slot.lost_tick) {
+    slot.lost = false;
+    spdlog::info("agent {} answered again: rejoined", c.vehicle_id());
+    publish_agent_event(msg::EVENT_AGENT_JOINED, c.vehicle_id(), c.state_tick());
+  }
+  if (latencies_ms_.size() < 2'000'000 && c.state_wall_stamp_ns() > 0)
+    latencies_ms_.push_back(static_cast<float>(static_cast<double>(now - c.state_wall_stamp_ns()) * 1e-6));
+  // Lockstep: wake the tick thread once per tick, when the last awaited
+  // answer arrives, not once per command (each wake-up is a hand-off).
+  return options_.clock == ClockMode::kLockstep && count_answer_locked(slot.counted_tick, c.state_tick());
+}
+
+const SimWorldNode::CommandWriter& SimWorldNode::command_writer_locked(const dds::fdds::InstanceHandle_t& writer,
+                                                                       bool batch) {
   CommandWriter& w = command_writers_[writer];  // a sample may come before the match callback
-  if (w.vehicle == 0) {
+  w.batch = w.batch || batch;
+  if (!w.resolved) {
     if (const auto partitions = participant_->writer_partitions(writer)) {
-      // Exactly one partition of the form vehicle_<id>, or the writer is no one's.
-      VehicleId id = 0;
-      int found = 0;
+      w.resolved = true;
       for (const auto& p : *partitions)
-        if (const VehicleId v = msg::vehicle_of_command_partition(p)) id = v, ++found;
-      w.vehicle = found == 1 ? id : kNoVehicle;
+        if (const VehicleId v = msg::vehicle_of_command_partition(p)) w.vehicles.push_back(v);
+      // A single command's writer belongs to exactly one vehicle, or to none;
+      // a batch's to each vehicle whose partition it announced.
+      if (!w.batch && w.vehicles.size() != 1) w.vehicles.clear();
     }
   }
-  return w.vehicle;
+  return w;
 }
 
-void SimWorldNode::on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive) {
+void SimWorldNode::on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive, bool batch) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    command_writers_[writer].alive = alive;  // matched / regained liveliness, or unmatched / lost it
+    CommandWriter& w = command_writers_[writer];  // matched / regained liveliness, or unmatched / lost it
+    w.alive = alive;
+    w.batch = w.batch || batch;
   }
   commands_cv_.notify_all();
 }
@@ -171,8 +201,8 @@ void SimWorldNode::refresh_live_writers_locked() {
   for (auto& [id, slot] : commands_) slot.live_writer = false;
   for (auto& [handle, w] : command_writers_) {
     if (!w.alive) continue;
-    const VehicleId id = vehicle_of_writer_locked(handle);
-    if (const auto it = commands_.find(id); it != commands_.end()) it->second.live_writer = true;
+    for (const VehicleId id : command_writer_locked(handle, w.batch).vehicles)
+      if (const auto it = commands_.find(id); it != commands_.end()) it->second.live_writer = true;
   }
 }
 
@@ -637,6 +667,8 @@ void SimWorldNode::write_stats(double wall) const {
   o["commands_refused"] = refused;
   o["commands_refused_foreign_partition"] = commands_foreign_;  // vehicle_id not its writer's partition
   o["commands_dropped_unverified"] = commands_unverified_;      // writer's partition not discovered yet
+  // DDS samples taken: ControlCommands on swarm/command, CommandBatches on swarm/command_batch.
+  o["command_samples"] = {{"single", command_samples_single_}, {"batch", command_samples_batch_}};
   if (faults_) {
     const LinkFaultCounters c = faults_->counters();
     o["simulated_faults"] = {{"state_faults", options_.state_faults.to_string()},

@@ -71,10 +71,11 @@ class SimWorldNode {
   };
   // A matched command writer: the vehicle of its partition, once known.
   struct CommandWriter {
-    VehicleId vehicle = 0;                // 0: not resolved yet; kNoVehicle: not in one vehicle partition
+    bool batch = false;              // a CommandBatch writer (kTopicCommandBatch)
+    bool resolved = false;           // its partitions are known (discovery data arrived)
+    std::vector<VehicleId> vehicles;  // of its vehicle partitions; a ControlCommand writer has exactly one
     bool alive = true;
   };
-  static constexpr VehicleId kNoVehicle = std::numeric_limits<VehicleId>::max();
   // A recording ground station (lockstep): the newest tick it acknowledged.
   struct RecorderSlot {
     bool acked_any = false;
@@ -88,9 +89,15 @@ class SimWorldNode {
   // swarm/state, recorders on swarm/state_batch.
   int state_readers() const { return state_writer_->matched() + batch_writer_->matched(); }
   void on_command(const msg::ControlCommand& command, const dds::fdds::InstanceHandle_t& writer);
-  void on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive);
-  // The vehicle whose partition `writer` publishes in (0 while unknown, kNoVehicle if none); mutex_ held.
-  VehicleId vehicle_of_writer_locked(const dds::fdds::InstanceHandle_t& writer);
+  void on_command_batch(const msg::CommandBatch& batch, const dds::fdds::InstanceHandle_t& writer);
+  // One command from `writer` (of a batch or alone); true if it was the
+  // tick's last awaited answer (wake the tick thread). mutex_ held.
+  bool accept_command_locked(const msg::ControlCommand& command, const CommandWriter& writer, std::int64_t now_ns);
+  void on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive, bool batch);
+  // `writer` with the vehicles of the partitions it publishes in (none
+  // while its discovery data is not here, nor for a ControlCommand writer in
+  // other than one vehicle partition); mutex_ held.
+  const CommandWriter& command_writer_locked(const dds::fdds::InstanceHandle_t& writer, bool batch);
   void refresh_live_writers_locked();     // CommandSlot::live_writer from command_writers_ (mutex_ held)
   void on_recorder_ack(const msg::RecorderAck& ack, const dds::fdds::InstanceHandle_t& recorder);
   void on_recorder_writer(const dds::fdds::InstanceHandle_t& recorder, bool alive);
@@ -134,6 +141,7 @@ class SimWorldNode {
   std::unique_ptr<dds::Writer<msg::WorldEvent, msg::WorldEventPubSubType>> event_writer_;
   std::unique_ptr<dds::Writer<msg::WorldInfo, msg::WorldInfoPubSubType>> info_writer_;
   std::unique_ptr<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>> command_reader_;  // all vehicles
+  std::unique_ptr<dds::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>> command_batch_reader_;  // all vehicles
   std::unique_ptr<dds::Reader<msg::RecorderAck, msg::RecorderAckPubSubType>> recorder_ack_reader_;
   std::unique_ptr<dds::MissionListener> mission_listener_;
   std::unique_ptr<dds::MissionPublisher> mission_publisher_;
@@ -149,6 +157,8 @@ class SimWorldNode {
   std::map<dds::fdds::InstanceHandle_t, CommandWriter> command_writers_;
   std::uint64_t commands_foreign_ = 0;     // refused: vehicle_id is not its writer's partition
   std::uint64_t commands_unverified_ = 0;  // dropped: the writer's partition not discovered yet
+  std::uint64_t command_samples_single_ = 0;  // ControlCommand samples taken (mutex_)
+  std::uint64_t command_samples_batch_ = 0;   // CommandBatch samples taken (mutex_)
   std::vector<float> latencies_ms_;       // sense-to-actuate, wall ms
   int outstanding_ = 0;                   // lockstep: answers this tick still awaited (as last counted)
   std::uint64_t wakeups_avoided_ = 0;     // lockstep: answers that did not wake the tick thread

@@ -240,6 +240,15 @@ TEST(SwarmProcesses, LauncherUntilSettledWaitsForTheTimelinesLastEvent) {
   // The mission's last goal is the timeline's (6, -6).
   const std::string mission = read_text(dir + "/run/mission.csv");
   EXPECT_NE(mission.find(",goal,2,6,-6,"), std::string::npos) << mission;
+  // The five agents in one process answer with one CommandBatch per tick,
+  // and lockstep still flies exactly what the in-process run flies.
+  InProcessOptions opt;
+  opt.stop_when_settled = true;
+  opt.duration_s = 300;
+  opt.record_every_ticks = 0;
+  const RunResult ref = run_in_process(load_scenario(scenario("ring_5_obstacles.yaml")), opt);
+  ASSERT_TRUE(ref.settled);
+  EXPECT_NEAR(s["settled_at_s"].get<double>(), ref.settled_at, 1e-9);
 }
 
 // Issue 12: the launcher's lockstep default publishes agent status every 10th
@@ -336,6 +345,58 @@ TEST(SwarmProcesses, CommandFromAnotherVehiclesPartitionIsRefused) {
   EXPECT_GT(stats["commands_received"]["3"].get<int>(), 100) << stats.dump();
   EXPECT_NE(read_text(dir + "/sim_world.log").find("refusing a command for vehicle 1 from a writer outside partition vehicle_1"),
             std::string::npos);
+}
+
+// Issue 12: an agent process hosting several vehicles sends their commands as
+// one CommandBatch per cycle, its writer in exactly their partitions. sim_world
+// takes from a batch only the commands for those vehicles: a batch writer in
+// partition vehicle_2 cannot command vehicle 1, nor can a single-command writer
+// in two vehicles' partitions, while agents 2 and 3 fly from one process.
+TEST(SwarmProcesses, CommandBatchCommandsOnlyItsWritersVehicles) {
+  const std::string dir = scratch_dir("command_batch");
+  Swarm swarm(dir, 99, scenario("paper_delta.yaml"));
+  swarm.start_sim({"--clock", "realtime", "--duration", "3", "--start-timeout", "3", "--stats", dir + "/sim_stats.json"});
+  std::vector<std::string> a{exe("agents/agent"), scenario("paper_delta.yaml"), "--ids", "2,3"};
+  for (auto& c : swarm.common()) a.push_back(c);
+  swarm.agents.push_back(std::make_unique<Process>(a, dir + "/agents_2_3.log"));
+  dds::ParticipantOptions o;
+  o.domain_id = 99;
+  o.name = "rogue";
+  dds::Participant participant(o);
+  dds::Writer<msg::CommandBatch, msg::CommandBatchPubSubType> rogue_batch(
+      participant, msg::kTopicCommandBatch, msg::kQosStreamWriter, std::vector<std::string>{msg::command_partition(2)});
+  dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType> rogue_two(
+      participant, msg::kTopicCommand, msg::kQosStreamWriter,
+      std::vector<std::string>{msg::command_partition(1), msg::command_partition(2)});
+  msg::ControlCommand c;
+  c.vehicle_id(1);
+  c.thrust(30.0);  // would throw vehicle 1 upwards
+  msg::CommandBatch batch;
+  std::uint64_t sequence = 0;
+  for (int i = 0; i < 1000 && swarm.sim->running(); ++i) {
+    c.sequence_number(++sequence);
+    c.state_tick(sequence);
+    batch.commands({c});
+    rogue_batch.write(batch);
+    rogue_two.write(c);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(swarm.sim->wait(30.0), 0) << read_text(dir + "/sim_world.log");
+  const auto stats = read_json(dir + "/sim_stats.json");
+  EXPECT_EQ(stats["commands_received"]["1"].get<int>(), 0) << stats.dump();
+  // Both rogues' samples, each refused (1000 tries in 3 s of flight: > 2 x 100).
+  EXPECT_GT(stats["commands_refused_foreign_partition"].get<int>(), 200) << stats.dump();
+  EXPECT_GT(stats["commands_received"]["2"].get<int>(), 100) << stats.dump();
+  EXPECT_GT(stats["commands_received"]["3"].get<int>(), 100) << stats.dump();
+  // Vehicles 2 and 3 came in batches (one sample for both), not one by one:
+  // the single-command samples are the rogue's alone.
+  const int batches = stats["command_samples"]["batch"].get<int>();
+  const int singles = stats["command_samples"]["single"].get<int>();
+  EXPECT_GE(batches, stats["commands_received"]["2"].get<int>()) << stats.dump();
+  EXPECT_LE(singles, static_cast<int>(sequence)) << "the agents' commands came one by one: " << stats.dump();
+  std::printf("[ measured ] %d batches, %d single commands; received 2: %d, 3: %d; refused %d\n", batches, singles,
+              stats["commands_received"]["2"].get<int>(), stats["commands_received"]["3"].get<int>(),
+              stats["commands_refused_foreign_partition"].get<int>());
 }
 
 // Bad input to an executable: a clear one-line error and a non-zero exit, no crash.

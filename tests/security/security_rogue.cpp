@@ -4,9 +4,10 @@
 // flags), with or without someone's credentials. Prints one result line.
 //
 //   security_rogue listen  --seconds S              states received, writers matched
-//   security_rogue command --vehicle V --partition P [--switch-to Q] --seconds S
+//   security_rogue command --vehicle V --partition P [--switch-to Q] [--batch] --seconds S
 //       commands for vehicle V from a writer in partition P (after 1 s moved to
-//       partition Q by a QoS change, the way around a check made only at creation)
+//       partition Q by a QoS change, the way around a check made only at creation;
+//       --batch: as CommandBatch samples on swarm/command_batch)
 //   security_rogue goal --x X --y Y --revision R --seconds S
 //
 // Exit code 0 when it ran (the line says what happened), 3 when the writer
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
   command->add_option("--vehicle", vehicle)->required();
   command->add_option("--partition", partition)->required();
   command->add_option("--switch-to", switch_to);
+  bool batch = false;
+  command->add_flag("--batch", batch, "as CommandBatch samples on swarm/command_batch (an agent process of several vehicles)");
   auto* goal = app.add_subcommand("goal", "publish a goal");
   double gx = 0, gy = 0;
   std::uint64_t revision = 1000;
@@ -69,10 +72,15 @@ int main(int argc, char** argv) {
     }
     using CommandWriter = swarm::dds::Writer<swarm::msg::ControlCommand, swarm::msg::ControlCommandPubSubType>;
     using GoalWriter = swarm::dds::Writer<swarm::msg::Goal, swarm::msg::GoalPubSubType>;
+    using BatchWriter = swarm::dds::Writer<swarm::msg::CommandBatch, swarm::msg::CommandBatchPubSubType>;
     std::unique_ptr<CommandWriter> cw;
+    std::unique_ptr<BatchWriter> bw;
     std::unique_ptr<GoalWriter> gw;
     try {
-      if (command->parsed())
+      if (command->parsed() && batch)
+        bw = std::make_unique<BatchWriter>(participant, swarm::msg::kTopicCommandBatch, swarm::msg::kQosStreamWriter,
+                                           std::vector<std::string>{partition});
+      else if (command->parsed())
         cw = std::make_unique<CommandWriter>(participant, swarm::msg::kTopicCommand, swarm::msg::kQosStreamWriter, partition);
       else
         gw = std::make_unique<GoalWriter>(participant, swarm::msg::kTopicGoal, swarm::msg::kQosMissionWriter);
@@ -112,6 +120,20 @@ int main(int argc, char** argv) {
         c.thrust(0.0);                         // and drop the vehicle
         if (cw->write(c)) ++sent;
         matched = std::max(matched, cw->matched());
+      } else if (bw) {
+        swarm::msg::ControlCommand c;
+        c.vehicle_id(vehicle);
+        c.sequence_number(static_cast<std::uint64_t>(sent) + 1);
+        c.state_tick(std::uint64_t{1} << 62);
+        c.thrust(0.0);
+        swarm::msg::CommandBatch b;
+        b.commands({c});
+        if (bw->write(b)) ++sent;
+        matched = std::max(matched, bw->matched());
+        if (!switched) {
+          switched = true;
+          switched_at = start;
+        }
       } else {
         swarm::msg::Goal g;
         g.revision(revision);
@@ -127,7 +149,7 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    std::printf("%s: %d samples written, %d readers matched%s\n", cw ? "command" : "goal", sent, matched,
+    std::printf("%s: %d samples written, %d readers matched%s\n", cw ? "command" : bw ? "command batch" : "goal", sent, matched,
                 cw && switched ? (", " + std::to_string(cw->matched()) + " at the end").c_str() : "");
     std::fflush(stdout);
     return 0;

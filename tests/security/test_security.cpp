@@ -200,6 +200,13 @@ TEST(Security, OnlyWhoMay) {
                 dir + "/agent2_vehicle1.log", &out),
             3) << out;
   EXPECT_NE(out.find("refused: not permitted to publish swarm/command in partition vehicle_1"), std::string::npos) << out;
+  // Nor a command batch, not even for its own vehicle: no agent may publish
+  // swarm/command_batch (a secured swarm runs one vehicle per process).
+  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "command", "--vehicle", "2", "--partition", "vehicle_2",
+                 "--batch"},
+                dir + "/agent2_batch.log", &out),
+            3) << out;
+  EXPECT_NE(out.find("refused: not permitted to publish swarm/command_batch in partition vehicle_2"), std::string::npos) << out;
   EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "goal", "--x", "9", "--y", "9"}, dir + "/agent2_goal.log", &out), 3)
       << out;
   EXPECT_NE(out.find("refused: not permitted to publish swarm/mission/goal"), std::string::npos) << out;
