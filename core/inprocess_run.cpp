@@ -98,11 +98,7 @@ RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
       sample.metrics = metrics;
       result.samples.push_back(std::move(sample));
     }
-    // Settled counts for stopping only once the timeline has nothing left:
-    // a formation that settles before a scheduled goal change has not flown
-    // the scenario.
-    const bool timeline_done = sc.timeline.empty() || world.time + 1e-9 >= sc.timeline.back().time;
-    if ((settled && opt.stop_when_settled && timeline_done) || tick == total_ticks) break;
+    if ((settled && opt.stop_when_settled && sc.timeline_done_at(world.time)) || tick == total_ticks) break;
     auto events = advance_tick(world, sc.world);
     result.events.insert(result.events.end(), events.begin(), events.end());
   }

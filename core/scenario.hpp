@@ -53,6 +53,10 @@ struct Scenario {
   // The mission keeper's re-deal of a stalled shape (core/formation_redeal.hpp).
   RedealParams redeal;
   std::vector<VehicleId> vehicle_ids() const;
+  // True once sim time t reached the timeline's last event (or there is
+  // none): a formation settled before a scheduled mission change has not
+  // flown the scenario yet, so "until settled" waits for this too.
+  bool timeline_done_at(double t) const { return timeline.empty() || t + 1e-9 >= timeline.back().time; }
 };
 
 Scenario load_scenario(const std::string& path);

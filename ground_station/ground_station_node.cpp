@@ -238,10 +238,7 @@ void GroundStationNode::handle_states(Recording& run) {
                                s.sim_time(), m.max_error, m.rms_error, m.goal_error, m.min_separation)
                 << std::endl;
     }
-    // Not before the scenario's last timeline event: settling ahead of a
-    // scheduled goal change is not the end of the scenario.
-    const bool timeline_done = scenario_.timeline.empty() || s.sim_time() + 1e-9 >= scenario_.timeline.back().time;
-    if (opt.until_settled && settled && timeline_done) {
+    if (opt.until_settled && settled && scenario_.timeline_done_at(s.sim_time())) {
       summary.end_reason = "settled";
       run.done = true;
       break;
