@@ -107,7 +107,7 @@ void SimWorldNode::on_command(const msg::ControlCommand& c, const dds::fdds::Ins
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++command_samples_single_;
-    wake = accept_command_locked(c, command_writer_locked(writer, false), now);
+    wake = accept_command_locked(c, command_writer_locked(writer, false), now) && !advance_from_listener_locked();
   }
   if (wake) commands_cv_.notify_all();
 }
@@ -120,6 +120,7 @@ void SimWorldNode::on_command_batch(const msg::CommandBatch& batch, const dds::f
     ++command_samples_batch_;
     const CommandWriter& w = command_writer_locked(writer, true);
     for (const auto& c : batch.commands()) wake = accept_command_locked(c, w, now) || wake;
+    wake = wake && !advance_from_listener_locked();
   }
   if (wake) commands_cv_.notify_all();  // once per batch
 }
@@ -228,9 +229,10 @@ void SimWorldNode::on_recorder_ack(const msg::RecorderAck& a, const dds::fdds::I
       slot.lost = false;
       spdlog::info("a recorder acknowledged again: waiting for it from tick {} on", a.tick());
     }
-    // Wake the tick thread only if it may have waited for this recorder (it
-    // lags the window rarely); within the window an ack changes nothing.
-    if (!was_behind || recorder_behind_locked(slot, current_tick_.load())) return;
+    // Only if the tick may have waited for this recorder (it lags the window
+    // rarely; within the window an ack changes nothing): advance here, or
+    // wake the tick thread.
+    if (!was_behind || recorder_behind_locked(slot, current_tick_.load()) || advance_from_listener_locked()) return;
   }
   commands_cv_.notify_all();
 }
@@ -445,13 +447,52 @@ void SimWorldNode::publish_agent_event(msg::WorldEventKind kind, VehicleId id, s
   event_writer_->write(m);
 }
 
-bool SimWorldNode::lockstep_collect(const std::atomic<bool>& stop) {
-  const auto tick_start = Clock::now();
-  auto next_retransmit = tick_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.retransmit_s));
+bool SimWorldNode::advance_from_listener_locked() {
+  // The count said "last answer"; the slots decide (a count that is off by a
+  // liveliness change must not advance a tick some agent has not answered).
+  if (!listeners_step_ || stop_->load() || world_.tick >= end_tick_ || !tick_answered_locked()) return false;
+  lockstep_advance_locked();
+  ++listener_steps_;
+  // The tick thread takes over when the new tick awaits nothing (it advances)
+  // or is the last one (it ends the run).
+  return world_.tick < end_tick_ && outstanding_ > 0;
+}
+
+void SimWorldNode::lockstep_advance_locked() {
+  apply_lockstep_commands();
+  publish_events(advance_tick(world_, scenario_.world));
+  current_tick_.store(world_.tick);
+  update_real_time_factor();
+  sync_mission();
+  publish_state();
+  log_progress();
+  tick_answered_locked();  // what the new tick awaits: the listeners count it down
+}
+
+void SimWorldNode::run_lockstep(const std::atomic<bool>& stop, std::uint64_t end_tick) {
+  const auto retransmit = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.retransmit_s));
+  const auto answer_timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.answer_timeout_s));
   std::unique_lock<std::mutex> lock(mutex_);
-  while (!stop.load()) {
-    if (tick_answered_locked()) break;
-    if (seconds_since(tick_start) > options_.answer_timeout_s) {
+  end_tick_ = end_tick;
+  stop_ = &stop;
+  sync_mission();
+  publish_state();
+  log_progress();
+  listeners_step_ = true;
+  std::uint64_t watched_tick = world_.tick;
+  auto tick_start = Clock::now();
+  auto next_retransmit = tick_start + retransmit;
+  while (!stop.load() && world_.tick < end_tick) {
+    if (world_.tick != watched_tick) {  // a listener advanced: watch the new tick
+      watched_tick = world_.tick;
+      tick_start = Clock::now();
+      next_retransmit = tick_start + retransmit;
+    }
+    if (tick_answered_locked()) {
+      lockstep_advance_locked();
+      continue;
+    }
+    if (Clock::now() - tick_start > answer_timeout) {
       for (auto& [handle, slot] : recorders_) {
         if (!slot.lost && recorder_behind_locked(slot, world_.tick)) {
           slot.lost = true;
@@ -470,20 +511,18 @@ bool SimWorldNode::lockstep_collect(const std::atomic<bool>& stop) {
           publish_agent_event(msg::EVENT_AGENT_LOST, id, world_.tick);
         }
       }
-      break;
+      lockstep_advance_locked();
+      continue;
     }
-    commands_cv_.wait_until(lock, next_retransmit);
-    if (Clock::now() >= next_retransmit) {
-      lock.unlock();
+    commands_cv_.wait_until(lock, std::min(next_retransmit, tick_start + answer_timeout));
+    if (world_.tick == watched_tick && Clock::now() >= next_retransmit) {
       state_msg_.wall_stamp_ns(dds::wall_clock_ns());
       state_writer_->write(state_msg_);  // same tick, same content: lost-sample recovery
       ++retransmissions_;
-      lock.lock();
-      next_retransmit = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.retransmit_s));
+      next_retransmit = Clock::now() + retransmit;
     }
   }
-  apply_lockstep_commands();
-  return !stop.load();
+  listeners_step_ = false;
 }
 
 void SimWorldNode::apply_lockstep_commands() {
@@ -599,17 +638,14 @@ int SimWorldNode::run(const std::atomic<bool>& stop) {
   window_start_wall_ = next_wall;
   window_start_sim_ = world_.time;
   const auto wall_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period / options_.realtime_factor));
-  while (!stop.load() && world_.tick <= end_tick) {
+  if (options_.clock == ClockMode::kLockstep) run_lockstep(stop, end_tick);
+  while (options_.clock == ClockMode::kRealtime && !stop.load() && world_.tick <= end_tick) {
     sync_mission();
     publish_state();
     log_progress();
     if (world_.tick == end_tick) break;
-    if (options_.clock == ClockMode::kLockstep) {
-      if (!lockstep_collect(stop)) break;
-    } else {
-      pace_realtime(next_wall, wall_period);
-      apply_realtime_commands();
-    }
+    pace_realtime(next_wall, wall_period);
+    apply_realtime_commands();
     publish_events(advance_tick(world_, scenario_.world));
     current_tick_.store(world_.tick);
     update_real_time_factor();
@@ -646,6 +682,7 @@ void SimWorldNode::write_stats(double wall) const {
   o["states_published"] = states_published_;
   o["retransmissions"] = retransmissions_;
   o["tick_wakeups_avoided"] = wakeups_avoided_;
+  o["ticks_advanced_by_listener"] = listener_steps_;  // lockstep: no hand-off to the tick thread
   o["recorder_timeouts"] = recorder_timeouts_;
   o["real_time_factor"] = number(wall > 0 ? world_.time / wall : 0);
   o["real_time_factor_min_1s"] = number(min_window_factor_);

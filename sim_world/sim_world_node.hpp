@@ -119,7 +119,19 @@ class SimWorldNode {
   // Lockstep: EVENT_AGENT_LOST (no answer within answer_timeout_s) or
   // EVENT_AGENT_JOINED (a lost agent answered the current tick again).
   void publish_agent_event(msg::WorldEventKind kind, VehicleId id, std::uint64_t tick);
-  bool lockstep_collect(const std::atomic<bool>& stop);  // waits for this tick's answers
+  // Lockstep. The tick thread publishes tick 0, then watches: it resends a
+  // state no one answered (retransmit_s), declares agents and recorders lost
+  // (answer_timeout_s) and advances itself then, or when nothing is awaited.
+  // Otherwise the DDS receive thread that took the tick's last answer
+  // advances (lockstep_advance_locked) and publishes the next state at once:
+  // no hand-off to the tick thread and back per tick (docs/performance.md).
+  void run_lockstep(const std::atomic<bool>& stop, std::uint64_t end_tick);
+  // This tick's answers applied, physics one tick on, the next state
+  // published; then counts what the new tick awaits (mutex_ held).
+  void lockstep_advance_locked();
+  // A listener saw the tick's last awaited answer (mutex_ held): advance here
+  // if the tick thread lets listeners step; false: wake the tick thread.
+  bool advance_from_listener_locked();
   void apply_lockstep_commands();         // this tick's answers, through faults_ if any
   void apply_realtime_commands();
   void log_progress();
@@ -161,6 +173,10 @@ class SimWorldNode {
   std::uint64_t command_samples_batch_ = 0;   // CommandBatch samples taken (mutex_)
   std::vector<float> latencies_ms_;       // sense-to-actuate, wall ms
   int outstanding_ = 0;                   // lockstep: answers this tick still awaited (as last counted)
+  bool listeners_step_ = false;           // lockstep: run_lockstep is watching (mutex_)
+  const std::atomic<bool>* stop_ = nullptr;  // lockstep: run()'s stop flag, for the listeners' steps
+  std::uint64_t end_tick_ = 0;            // lockstep: the last tick published (mutex_)
+  std::uint64_t listener_steps_ = 0;      // lockstep: ticks advanced by a DDS receive thread (mutex_)
   std::uint64_t wakeups_avoided_ = 0;     // lockstep: answers that did not wake the tick thread
   std::uint64_t states_published_ = 0;
   std::uint64_t retransmissions_ = 0;

@@ -44,6 +44,18 @@ TEST(SwarmProcesses, PaperDeltaLockstepConvergesAndMatchesInProcess) {
   // wait for: descheduled by a CPU hog it misses ticks (measured: 164 of
   // ~6600), and counts them; without load it misses none.
   EXPECT_LE(s["state_ticks_missed"].get<double>(), 0.1 * s["state_samples"].get<double>());
+  // The DDS receive thread that takes a tick's last answer advances the
+  // world and publishes the next state itself (issue 12: no hand-off to the
+  // tick thread); the tick thread steps only after a timeout or when nothing
+  // is awaited. Bit-identical to the in-process run all the same (below).
+  // (The recorder stopped at the settle; the simulator, still flying, stops
+  // on Ctrl-C and writes its stats.)
+  swarm.sim->signal(SIGINT);
+  ASSERT_EQ(swarm.sim->wait(30.0), 0) << read_text(dir + "/sim_world.log");
+  const auto stats = read_json(dir + "/sim_stats.json");
+  EXPECT_GE(stats["ticks_advanced_by_listener"].get<double>(), 0.9 * stats["states_published"].get<double>()) << stats.dump();
+  std::printf("[ measured ] %.0f of %.0f ticks advanced by a DDS receive thread\n",
+              stats["ticks_advanced_by_listener"].get<double>(), stats["states_published"].get<double>());
 
   // The in-process reference, stopped by the same settle rule.
   const Scenario sc = load_scenario(scenario("paper_delta.yaml"));
