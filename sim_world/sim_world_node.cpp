@@ -109,6 +109,7 @@ void SimWorldNode::on_command(const msg::ControlCommand& c, const dds::fdds::Ins
     ++command_samples_single_;
     wake = accept_command_locked(c, command_writer_locked(writer, false), now) && !advance_from_listener_locked();
   }
+  publish_pending_mission();
   if (wake) commands_cv_.notify_all();
 }
 
@@ -122,6 +123,7 @@ void SimWorldNode::on_command_batch(const msg::CommandBatch& batch, const dds::f
     for (const auto& c : batch.commands()) wake = accept_command_locked(c, w, now) || wake;
     wake = wake && !advance_from_listener_locked();
   }
+  publish_pending_mission();
   if (wake) commands_cv_.notify_all();  // once per batch
 }
 
@@ -219,6 +221,7 @@ bool SimWorldNode::count_answer_locked(std::uint64_t& counted_tick, std::uint64_
 
 void SimWorldNode::on_recorder_ack(const msg::RecorderAck& a, const dds::fdds::InstanceHandle_t& recorder) {
   if (a.world_epoch() != epoch_) return;  // meant for an earlier simulator
+  bool stepped = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     RecorderSlot& slot = recorders_.try_emplace(recorder, joining_recorder()).first->second;
@@ -232,8 +235,11 @@ void SimWorldNode::on_recorder_ack(const msg::RecorderAck& a, const dds::fdds::I
     // Only if the tick may have waited for this recorder (it lags the window
     // rarely; within the window an ack changes nothing): advance here, or
     // wake the tick thread.
-    if (!was_behind || recorder_behind_locked(slot, current_tick_.load()) || advance_from_listener_locked()) return;
+    if (!was_behind || recorder_behind_locked(slot, current_tick_.load())) return;
+    stepped = advance_from_listener_locked();
   }
+  publish_pending_mission();
+  if (stepped) return;
   commands_cv_.notify_all();
 }
 
@@ -376,7 +382,14 @@ void SimWorldNode::sync_mission() {
   }
   if (changed) {
     world_.obstacles = mission_.obstacles;
-    mission_publisher_->publish(mission_);  // keeper: late joiners get the newest revision from us
+    // Keeper: late joiners get the newest revision from us. Published by
+    // publish_pending_mission() once mutex_ is released: in lockstep this
+    // runs under mutex_ on a DDS listener thread, and Fast DDS delivers the
+    // sample to our own mission readers under its participant's lock, which
+    // its matching callbacks hold while they take mutex_ (a lock-order
+    // inversion ThreadSanitizer reported).
+    pending_mission_ = mission_;
+    mission_pending_.store(true);
   }
 }
 
@@ -479,6 +492,9 @@ void SimWorldNode::run_lockstep(const std::atomic<bool>& stop, std::uint64_t end
   publish_state();
   log_progress();
   listeners_step_ = true;
+  lock.unlock();
+  publish_pending_mission();
+  lock.lock();
   std::uint64_t watched_tick = world_.tick;
   auto tick_start = Clock::now();
   auto next_retransmit = tick_start + retransmit;
@@ -490,6 +506,9 @@ void SimWorldNode::run_lockstep(const std::atomic<bool>& stop, std::uint64_t end
     }
     if (tick_answered_locked()) {
       lockstep_advance_locked();
+      lock.unlock();
+      publish_pending_mission();
+      lock.lock();
       continue;
     }
     if (Clock::now() - tick_start > answer_timeout) {
@@ -512,6 +531,9 @@ void SimWorldNode::run_lockstep(const std::atomic<bool>& stop, std::uint64_t end
         }
       }
       lockstep_advance_locked();
+      lock.unlock();
+      publish_pending_mission();
+      lock.lock();
       continue;
     }
     commands_cv_.wait_until(lock, std::min(next_retransmit, tick_start + answer_timeout));
@@ -581,6 +603,18 @@ void SimWorldNode::pace_realtime(Clock::time_point& next_wall, Clock::duration w
 // The last batches a recorder lags behind (up to the window in lockstep) are
 // still in the reliable writer's history: deleting the writer now would lose
 // them.
+void SimWorldNode::publish_pending_mission() {
+  if (!mission_pending_.load()) return;  // the common case, once per command: no lock
+  std::lock_guard<std::mutex> publishing(mission_publish_mutex_);  // in revision order: take and publish as one
+  std::optional<Mission> m;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    m.swap(pending_mission_);
+    mission_pending_.store(false);
+  }
+  if (m) mission_publisher_->publish(*m);
+}
+
 void SimWorldNode::wait_for_recorders_at_end() {
   const double timeout = options_.clock == ClockMode::kLockstep ? options_.answer_timeout_s : 2.0;
   if (!batch_writer_->wait_for_acknowledgments(timeout))
@@ -640,7 +674,11 @@ int SimWorldNode::run(const std::atomic<bool>& stop) {
   const auto wall_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period / options_.realtime_factor));
   if (options_.clock == ClockMode::kLockstep) run_lockstep(stop, end_tick);
   while (options_.clock == ClockMode::kRealtime && !stop.load() && world_.tick <= end_tick) {
-    sync_mission();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);  // pending_mission_ is mutex_'s
+      sync_mission();
+    }
+    publish_pending_mission();
     publish_state();
     log_progress();
     if (world_.tick == end_tick) break;

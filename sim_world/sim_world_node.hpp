@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -112,7 +113,8 @@ class SimWorldNode {
   // A listener's answer to `answered_tick`: counts it down once per slot and
   // tick; true when it was the last outstanding one (wake the tick thread).
   bool count_answer_locked(std::uint64_t& counted_tick, std::uint64_t answered_tick);
-  void sync_mission();                    // adopt newer DDS revisions, apply timeline, mirror
+  void sync_mission();                    // adopt newer DDS revisions, apply timeline; a change goes to pending_mission_
+  void publish_pending_mission();         // mirrors pending_mission_ on the mission topics (mutex_ not held)
   void publish_state();                   // swarm/state, and the tick into the recorders' batch
   void flush_state_batch();               // swarm/state_batch: the ticks collected so far (none: nothing)
   void publish_events(const std::vector<WorldEvent>& events);
@@ -157,6 +159,9 @@ class SimWorldNode {
   std::unique_ptr<dds::Reader<msg::RecorderAck, msg::RecorderAckPubSubType>> recorder_ack_reader_;
   std::unique_ptr<dds::MissionListener> mission_listener_;
   std::unique_ptr<dds::MissionPublisher> mission_publisher_;
+  std::optional<Mission> pending_mission_;  // changed, not yet mirrored (mutex_)
+  std::atomic<bool> mission_pending_{false};  // pending_mission_ holds one
+  std::mutex mission_publish_mutex_;        // publishes in revision order; taken before mutex_, never inside it
   msg::SwarmState state_msg_;
   msg::SwarmStateBatch batch_msg_;               // this batch's ticks so far (recorders, kTopicStateBatch)
   std::unique_ptr<SimulatedTimeFaults> faults_;  // lockstep with simulated-time faults
