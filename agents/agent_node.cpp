@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/translators.hpp"
+#include "process/pacing.hpp"
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
@@ -376,7 +377,9 @@ int AgentNode::run(const std::atomic<bool>& stop) {
     }
     // Realtime: absolute deadlines, so the loop does not drift; a missed
     // deadline counts an overrun and the schedule skips ahead rather than bursting.
-    std::this_thread::sleep_until(deadline);
+    // clock_nanosleep(TIMER_ABSTIME): a preemption before the call does not
+    // move the wake-up, as it would with sleep_until's relative nanosleep.
+    process::sleep_until(deadline);
     const auto now = Clock::now();
     if (now - deadline > period) {
       const auto missed = (now - deadline) / period;

@@ -37,3 +37,9 @@ target_link_libraries(discovery_probe PRIVATE swarm::dds swarm::process swarm::w
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(dds_ping_pong dds_ping_pong.cpp)
 target_link_libraries(dds_ping_pong PRIVATE swarm::dds swarm::process swarm::msgs nlohmann_json::nlohmann_json CLI11::CLI11 swarm::warnings)
+
+# periodic_wakeup: a bare 100 Hz thread on absolute deadlines, its wake-up
+# lateness and period error: the floor beside the realtime figures under a CPU
+# hog (bench/run_all.sh's hog section).
+add_executable(periodic_wakeup periodic_wakeup.cpp)
+target_link_libraries(periodic_wakeup PRIVATE swarm::pacing swarm::process nlohmann_json::nlohmann_json CLI11::CLI11 swarm::warnings)

@@ -128,6 +128,12 @@ def parse_agent_logs(run_dir):
     return {"agent_processes": processes, "agent_processes_reporting": stopped, "agent_overruns": overruns}
 
 
+def ms_summary(values):
+    """p50 / p99 / max in ms of a list in seconds."""
+    return ({"p50": rnd(1e3 * pct(values, 0.5), 4), "p99": rnd(1e3 * pct(values, 0.99), 4),
+             "max": rnd(1e3 * max(values), 4)} if values else None)
+
+
 def parse_status(run_dir, duration):
     """status.csv: loop period error, late periods, state age and overruns while the simulator ran.
 
@@ -152,11 +158,22 @@ def parse_status(run_dir, duration):
             except (KeyError, ValueError):
                 continue
     errors, ages, overruns, tail_rows = [], [], {}, 0
+    # The period error split in two (cycles on consecutive ticks only): a cycle
+    # runs at state stamp + state age, so period = d(stamp) + d(age): d(stamp)
+    # - T is sim_world's publish-period error, d(age) the delivery jitter (the
+    # state's way through DDS and the agent process's wake-up).
+    publish_errors, delivery = [], []
     late = 0
     for agent_rows in rows_by_id.values():
         t_last = max(r[0] for r in agent_rows)
         seen_last = False
+        prev = None
         for t, hold, p, age, ovr in agent_rows:  # arrival order; counters only grow
+            if (prev is not None and not hold and not prev[1] and p > 0 and age is not None and prev[3] is not None
+                    and abs(t - prev[0] - period) < 1e-4):
+                delivery.append(abs(age - prev[3]))
+                publish_errors.append(abs(p - (age - prev[3]) - period))
+            prev = (t, hold, p, age)
             if t >= t_last:
                 if seen_last:
                     tail_rows += 1
@@ -180,6 +197,8 @@ def parse_status(run_dir, duration):
                             "p99": rnd(1e3 * pct(errors, 0.99), 4) if errors else None,
                             "max": rnd(1e3 * max(errors), 4) if errors else None},
         "late_periods": late,  # recorded periods longer than 1.5 x nominal
+        "publish_period_error_ms": ms_summary(publish_errors),
+        "delivery_jitter_ms": ms_summary(delivery),
         "state_age_ms": {"p50": rnd(1e3 * pct(ages, 0.5), 3) if ages else None,
                          "p99": rnd(1e3 * pct(ages, 0.99), 3) if ages else None},
         "overruns_while_simulating": sum(overruns.values()),
@@ -391,6 +410,7 @@ def realtime_run(r):
         "late_cycles_pct": rnd(100.0 * overruns / expected, 3) if expected else None,
         "late_periods_pct": rnd(100.0 * late_periods / periods, 3) if periods else None,
         "period_error_ms": st.get("period_error_ms"), "state_age_ms": st.get("state_age_ms"),
+        "publish_period_error_ms": st.get("publish_period_error_ms"), "delivery_jitter_ms": st.get("delivery_jitter_ms"),
         "latency_ms": s.get("latency_ms"), "commands_received": sum((s.get("commands_received") or {}).values()),
         "collisions": s.get("collisions"), "recorder_crashed": r.get("recorder_crashed"),
         "discovery_s": r.get("discovery_s"), "processes": procs,
@@ -431,6 +451,9 @@ def realtime_section(runs):
         row["period_error_ms"] = {"p50": rnd(median_of(rs, ["period_error_ms", "p50"]), 4),
                                   "p99": rnd(median_of(rs, ["period_error_ms", "p99"]), 4),
                                   "max": rnd(max([(r.get("period_error_ms") or {}).get("max") or 0 for r in rs]), 4)}
+        for key in ("publish_period_error_ms", "delivery_jitter_ms"):
+            row[key] = {"p50": rnd(median_of(rs, [key, "p50"]), 4), "p99": rnd(median_of(rs, [key, "p99"]), 4),
+                        "max": rnd(max([(r.get(key) or {}).get("max") or 0 for r in rs]), 4)}
         row["state_age_ms"] = {"p50": rnd(median_of(rs, ["state_age_ms", "p50"]), 3),
                                "p99": rnd(median_of(rs, ["state_age_ms", "p99"]), 3)}
         row["collisions"] = sum(r.get("collisions") or 0 for r in rs)
@@ -641,6 +664,26 @@ def markdown(doc):
                            (r["latency_ms"] or {}).get("max"), (r["period_error_ms"] or {}).get("p50"),
                            (r["period_error_ms"] or {}).get("p99"), (r["period_error_ms"] or {}).get("max"),
                            r["late_cycles_pct"], r["sim_late_ticks"], r["speed_factor"]] for r in doc["realtime_hog"]]))
+        out.append("\nThe period error split (cycles on consecutive ticks; period = d(state stamp) + d(state age)): "
+                   "sim_world's publish-period error |d(stamp) - T| and the delivery jitter |d(age)|, ms.\n")
+        out.append(table(["variant", "period error p99", "publish-period error p50", "p99", "max",
+                          "delivery jitter p50", "p99", "max"],
+                         [[r["variant"], (r["period_error_ms"] or {}).get("p99"),
+                           (r.get("publish_period_error_ms") or {}).get("p50"),
+                           (r.get("publish_period_error_ms") or {}).get("p99"),
+                           (r.get("publish_period_error_ms") or {}).get("max"),
+                           (r.get("delivery_jitter_ms") or {}).get("p50"), (r.get("delivery_jitter_ms") or {}).get("p99"),
+                           (r.get("delivery_jitter_ms") or {}).get("max")] for r in doc["realtime_hog"]]))
+    if doc.get("realtime_hog_floor"):
+        out.append("\n## The floor: a bare 100 Hz thread beside the same hog (bench/periodic_wakeup)\n")
+        out.append(table(["variant", "policy", "sleep", "runs", "cycles", "wake-up lateness p50 µs", "p99 µs",
+                          "p99 per run", "max µs", "period error p50 µs", "p99 µs", "p99 per run", "max µs"],
+                         [[r["variant"], f"{r['policy']} {r['priority']}", r["sleep"], r["runs"], r["cycles"],
+                           r["lateness_us"]["p50"], r["lateness_us"]["p99"],
+                           " ".join(fmt(x) for x in r["lateness_us_p99_runs"]), r["lateness_us"]["max"],
+                           r["period_error_us"]["p50"], r["period_error_us"]["p99"],
+                           " ".join(fmt(x) for x in r["period_error_us_p99_runs"]), r["period_error_us"]["max"]]
+                          for r in doc["realtime_hog_floor"]]))
     out.append("\n## Discovery (launch until sim_world matched every agent and state reader)\n")
     out.append(table(["N", "agents/proc", "processes", "launches", "median s", "min s", "max s",
                       "after sim_world's first log line (median s)", "start timeouts"],
@@ -672,6 +715,52 @@ def markdown(doc):
     return "\n".join(out) + "\n"
 
 
+# bench/run_all.sh's hog variants, in table order: key -> what it is. A
+# "base__" prefix (--hog-builds) is the same variant flown by another build.
+HOG_VARIANTS = [
+    ("plain", "plain"),
+    ("fifo", "SCHED_FIFO 10 (--rt-priority 10 --lock-memory)"),
+    ("fifo_batched", "SCHED_FIFO 10, the 10 agents in one process"),
+    ("fifo_sim_above", "SCHED_FIFO 10, sim_world at 11"),
+    ("fifo_status10", "SCHED_FIFO 10, agent status every 10th cycle"),
+    ("fifo_timer", "SCHED_FIFO 10, agents on their own timer (--sync timer)"),
+    ("fifo_ranked", "SCHED_FIFO, sim_world 30, agent processes 29, 28, ... (one priority each)"),
+    ("fifo_batched_ranked", "SCHED_FIFO, sim_world 30, the 10 agents in one process at 29"),
+]
+
+
+def hog_floor_section(work):
+    """bench/periodic_wakeup beside the hog: one row per variant, medians of p50/p99 over the repeats, max of max."""
+    path = os.path.join(work, "hog_floor.jsonl")
+    if not os.path.exists(path):
+        return []
+    by = defaultdict(list)
+    with open(path) as f:
+        for line in f:
+            if not line.strip():
+                continue
+            e = json.loads(line)
+            try:
+                with open(e["json"]) as g:
+                    e["figures"] = json.load(g)
+            except (OSError, ValueError):
+                continue
+            by[e["label"]].append(e)
+    rows = []
+    for label, es in by.items():
+        fig = [e["figures"] for e in es]
+        row = {"variant": label, "args": es[0]["args"], "runs": len(es), "policy": fig[0]["policy"],
+               "priority": fig[0]["priority"], "sleep": fig[0]["sleep"], "cycles": sum(x["cycles"] for x in fig),
+               "loadavg_end": [e.get("loadavg_end") for e in es]}
+        for key in ("lateness_us", "period_error_us"):
+            row[key] = {"p50": rnd(median([x[key]["p50"] for x in fig]), 1),
+                        "p99": rnd(median([x[key]["p99"] for x in fig]), 1),
+                        "max": rnd(max(x[key]["max"] for x in fig), 1)}
+            row[key + "_p99_runs"] = [rnd(x[key]["p99"], 1) for x in fig]
+        rows.append(row)
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser()
     for a in ("--work", "--build", "--root", "--out", "--load-start", "--load-end"):
@@ -697,12 +786,17 @@ def main():
         if int(r.get("agents_per_process", 1)) > 1:
             return "fifo_batched"
         return "fifo_sim_above" if r.get("simflags", r.get("rtflags", "")) != r.get("rtflags", "") else "fifo"
-    for variant, key in (("plain", "plain"), ("SCHED_FIFO 10 (--rt-priority 10 --lock-memory)", "fifo"),
-                         ("SCHED_FIFO 10, the 10 agents in one process", "fifo_batched"),
-                         ("SCHED_FIFO 10, sim_world at 11", "fifo_sim_above")):
-        rows, _ = realtime_section([r for r in runs if r["section"] == "realtime_hog" and variant_of(r) == key])
+    hog_runs = [r for r in runs if r["section"] == "realtime_hog"]
+    for r in hog_runs:
+        r.setdefault("variant", variant_of(r))  # newer runs name their variant in the manifest
+    names = dict(HOG_VARIANTS)
+    keys = [k for k, _ in HOG_VARIANTS if any(r["variant"] == k for r in hog_runs)]
+    keys += sorted({r["variant"] for r in hog_runs} - set(keys))
+    for key in keys:
+        rows, _ = realtime_section([r for r in hog_runs if r["variant"] == key])
         for row in rows:
-            row["variant"] = variant
+            row["variant"] = names.get(key, key)
+            row["variant_key"] = key
             hog.append(row)
     doc = {
         "date": dt.datetime.fromtimestamp(args.t_start).isoformat(timespec="seconds"),
@@ -716,6 +810,7 @@ def main():
         "realtime": realtime,
         "realtime_runs": realtime_runs,
         "realtime_hog": hog,
+        "realtime_hog_floor": hog_floor_section(args.work),
         "discovery": discovery_section([r for r in runs if r["section"] in ("lockstep", "realtime")]),
         "ablation": ablation_section([r for r in runs if r["section"] == "ablation"]),
         "ablation_builds": ablation_builds_section([r for r in runs if r["section"] == "ablation_builds"]),

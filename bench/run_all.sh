@@ -4,6 +4,7 @@
 #
 #   bench/run_all.sh [--quick] [--repeats N] [--skip-build] [--work DIR] [--only LIST] [--no-wait]
 #                    [--ablation-builds LABEL=DIR[:LAUNCHER ARGS],...]
+#                    [--hog-variants LIST] [--hog-builds LABEL=DIR,...]
 #
 # --no-wait: do not wait (up to 120 s in all) for other work on the machine to
 # calm down before each multi-process run.
@@ -28,8 +29,14 @@
 #             sim_world, agents, ground_station) and extra launcher arguments
 #             after ':' (e.g. base=/tmp/b0:--status-every 1): one row per change
 #   hog       realtime N = 10 while stress-ng --cpu 2 loads both cores, without
-#             and with chrt -f 10 (SCHED_FIFO) for sim_world and the agents:
-#             sense-to-actuate p50/p99/max and loop-period error
+#             and with SCHED_FIFO for sim_world and the agents (variants: see
+#             the section): sense-to-actuate p50/p99/max and loop-period error,
+#             beside the floor: a bare 100 Hz SCHED_FIFO thread's wake-up
+#             lateness and period error (build/bench/periodic_wakeup). With
+#             --hog-variants LIST only those (plain,fifo,fifo_batched,...);
+#             with --hog-builds LABEL=DIR,... also the fifo and fifo_batched
+#             variants flown by each listed build (DIR/sim_world/sim_world,
+#             DIR/agents/agent), interleaved: before/after in one run
 # Discovery times come from every launch of the lockstep and realtime sections.
 #
 # DDS domains 110-129 only (113: ping-pong; 114-115: ablation over builds; 116-119: hog). Every process this script starts is stopped on
@@ -46,6 +53,8 @@ SKIP_BUILD=0
 WORK=""
 ONLY="micro,lockstep,realtime,hog,ablation"
 ABLATION_BUILDS=""
+HOG_BUILDS=""
+HOG_VARIANTS=all
 WAIT_BUDGET=120   # s, total time we may wait for other work on the machine to calm down
 
 while [ $# -gt 0 ]; do
@@ -57,7 +66,9 @@ while [ $# -gt 0 ]; do
     --only) need_value "$@"; ONLY="$2"; shift 2;;
     --no-wait) WAIT_BUDGET=0; shift;;
     --ablation-builds) need_value "$@"; ABLATION_BUILDS="$2"; shift 2;;
-    -h|--help) sed -n "2,42p" "$0"; exit 0;;
+    --hog-builds) need_value "$@"; HOG_BUILDS="$2"; shift 2;;
+    --hog-variants) need_value "$@"; HOG_VARIANTS="$2"; shift 2;;
+    -h|--help) sed -n "2,43p" "$0"; exit 0;;
     *) die "unknown option '$1' (see --help)";;
   esac
 done
@@ -165,22 +176,24 @@ scenario_ids() {  # the same parse deploy/run_swarm.sh uses
 
 # ------------------------------------------------------------------- build
 if [ $SKIP_BUILD -eq 0 ]; then
-  log "building (make -C $BUILD -j2 micro_bench dds_ping_pong sim_world agent ground_station)"
-  make -C "$BUILD" -j2 micro_bench dds_ping_pong sim_world agent ground_station > "$WORK/build.log" 2>&1 ||
+  log "building (make -C $BUILD -j2 micro_bench dds_ping_pong periodic_wakeup sim_world agent ground_station)"
+  make -C "$BUILD" -j2 micro_bench dds_ping_pong periodic_wakeup sim_world agent ground_station > "$WORK/build.log" 2>&1 ||
     { log "build failed, see $WORK/build.log"; exit 1; }
 fi
 # The build tree is shared with other work that may relink while we run: take a
 # snapshot of the executables (same layout, so run_swarm.sh --build-dir works)
 # and run every benchmark from it.
 SNAP="$WORK/bin"
-for exe in sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench bench/dds_ping_pong; do
+for exe in sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench bench/dds_ping_pong \
+    bench/periodic_wakeup; do
   for _ in $(seq 60); do [ -x "$BUILD/$exe" ] && break; sleep 1; done  # a relink in progress
   [ -x "$BUILD/$exe" ] || { log "$BUILD/$exe missing"; exit 1; }
   mkdir -p "$SNAP/$(dirname "$exe")"
   cp -p "$BUILD/$exe" "$SNAP/$exe" || { log "cannot copy $BUILD/$exe"; exit 1; }
 done
 cp -p "$BUILD/CMakeCache.txt" "$SNAP/" 2>/dev/null
-( cd "$SNAP" && sha256sum sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench bench/dds_ping_pong > binaries.sha256 )
+( cd "$SNAP" && sha256sum sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench bench/dds_ping_pong \
+    bench/periodic_wakeup > binaries.sha256 )
 BUILD="$SNAP"
 LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg)"
 T_START=$(now)
@@ -273,6 +286,11 @@ launch_realtime() {
   local name="$1" per="$2" duration="$3" domain="$4" label="$5" status_every="${6:-1}" prefix="${7:-}" section="${8:-realtime}"
   local rtflags="${9:-}"  # e.g. --rt-priority 10 --lock-memory, for sim_world and the agents
   local simflags="${10:-$rtflags}"  # sim_world's own, if it differs (e.g. one priority above the agents)
+  # The hog section's knobs (globals, empty by default): RT_VARIANT names the
+  # variant for the report, RT_BIN flies another build's sim_world and agent,
+  # RT_AGENT_EXTRA adds agent flags, RT_RANK_FROM gives agent process g
+  # (0, 1, ...) SCHED_FIFO priority RT_RANK_FROM - g instead of rtflags'.
+  local bin="${RT_BIN:-$BUILD}"
   local dir="$WORK/$section/$label" scen="$SCEN/$name.yaml"
   rm -rf "$dir"; mkdir -p "$dir"
   cp "$scen" "$dir/scenario.yaml"
@@ -284,13 +302,17 @@ launch_realtime() {
   read -r b0 j0 < <(cpu_jiffies)
   t0=$(now)
   # shellcheck disable=SC2086  # prefix: a command and its words (chrt -f 10)
-  $prefix "$BUILD/sim_world/sim_world" "$scen" --clock realtime --domain "$domain" --transport local \
+  $prefix "$bin/sim_world/sim_world" "$scen" --clock realtime --domain "$domain" --transport local \
     --min-state-readers $((nprocs + 1)) --duration "$duration" --stats "$dir/sim_stats.json" $simflags > "$dir/sim_world.log" 2>&1 &
   local sim=$!; track $sim; pids+=($sim)
+  local gi=0 aflags
   for g in "${groups[@]}"; do
+    aflags="$rtflags"
+    [ -n "${RT_RANK_FROM:-}" ] && aflags="--rt-priority $((RT_RANK_FROM - gi)) --lock-memory"
+    gi=$((gi + 1))
     # shellcheck disable=SC2086
-    $prefix "$BUILD/agents/agent" "$scen" --ids "$g" --domain "$domain" --transport local --status-every "$status_every" \
-      $rtflags > "$dir/agent_${g//,/_}.log" 2>&1 &
+    $prefix "$bin/agents/agent" "$scen" --ids "$g" --domain "$domain" --transport local --status-every "$status_every" \
+      $aflags ${RT_AGENT_EXTRA:-} > "$dir/agent_${g//,/_}.log" 2>&1 &
     track $!; pids+=($!)
   done
   "$BUILD/ground_station/ground_station" --domain "$domain" --transport udp record "$scen" --run-dir "$dir" \
@@ -308,7 +330,7 @@ launch_realtime() {
   for _ in $(seq 100); do kill -0 $gs 2>/dev/null || break; sleep 0.1; done
   stop_and_reap "${pids[@]:1}"
   stop_and_reap $sp
-  manifest "{\"section\": \"$section\", \"prefix\": \"$prefix\", \"rtflags\": \"$rtflags\", \"simflags\": \"$simflags\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"realtime\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"agent_processes\": $nprocs, \"status_every\": $status_every, \"launcher\": \"bench/run_all.sh (recorder on udp)\", \"run_dir\": \"$dir\", \"samples\": \"$dir/samples\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
+  manifest "{\"section\": \"$section\", ${RT_VARIANT:+\"variant\": \"$RT_VARIANT\", }\"bin\": \"$bin\", \"agent_extra\": \"${RT_AGENT_EXTRA:-}\", \"rank_from\": \"${RT_RANK_FROM:-}\", \"prefix\": \"$prefix\", \"rtflags\": \"$rtflags\", \"simflags\": \"$simflags\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"realtime\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"agent_processes\": $nprocs, \"status_every\": $status_every, \"launcher\": \"bench/run_all.sh (recorder on udp)\", \"run_dir\": \"$dir\", \"samples\": \"$dir/samples\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
   log "  $label: sim rc $rc, $(grep -ho 'end at .*' "$dir/sim_world.log" 2>/dev/null | head -1 | cut -c1-160)"
 }
 
@@ -325,25 +347,67 @@ if want realtime; then
 fi
 
 # ------------------------------------------------------- realtime under a CPU hog
-# N = 10 at 100 Hz while stress-ng loads both cores, without and with SCHED_FIFO
-# priority 10 for sim_world and the agents (--rt-priority 10 --lock-memory; the
-# recorder stays SCHED_OTHER), and SCHED_FIFO with the ten agents in one
-# process (4 processes at one priority instead of 12), and sim_world one priority
-# above the agents, interleaved per repeat.
+# N = 10 at 100 Hz while stress-ng loads both cores, interleaved per repeat:
+#   plain; sim_world and the agents at SCHED_FIFO 10 (--rt-priority 10
+#   --lock-memory; the recorder stays SCHED_OTHER); that with the ten agents in
+#   one process (4 processes at one priority instead of 12); sim_world one
+#   priority above the agents; agent status every 10th cycle instead of every
+#   cycle; the agents on their own timer (--sync timer) instead of the state's
+#   arrival; one priority per process (sim_world 30, agent processes 29, 28,
+#   ...: a fixed order instead of first come first served), one per process and
+#   batched.
+# And the floor beside them: bench/periodic_wakeup, a bare 100 Hz thread on
+# absolute deadlines (SCHED_FIFO 10; relative sleeps, the old pacing; and
+# SCHED_OTHER), the best any of the swarm's threads can wake on this machine.
+# --hog-builds LABEL=DIR,...: also the SCHED_FIFO variants (one per process,
+# batched) flown by each listed build, for a before/after in the same run.
+hog_floor_once() {  # LABEL PERIODIC_WAKEUP ARGS...
+  local label="$1"; shift
+  local out="$WORK/realtime_hog/floor_${label}_r$r.json" b0 j0
+  mkdir -p "$WORK/realtime_hog"
+  read -r b0 j0 < <(cpu_jiffies)
+  "$BUILD/bench/periodic_wakeup" --duration "$DR" "$@" --out "$out" > "${out%.json}.log" 2>&1 ||
+    log "  floor $label failed (see ${out%.json}.log)"
+  echo "{\"label\": \"$label\", \"args\": \"$*\", \"json\": \"$out\", $(machine_fields $b0 $j0)}" >> "$WORK/hog_floor.jsonl"
+  log "  floor $label: $(cut -c1-170 "${out%.json}.log" | tail -1)"
+}
+
+hog_variant() {  # VARIANT PER_PROC DOMAIN RTFLAGS [SIMFLAGS]; RT_* as for launch_realtime
+  local variant="$1" per="$2" domain="$3" rtflags="$4" simflags="${5:-$4}"
+  [[ ",$HOG_VARIANTS," == *",${variant#*__},"* || "$HOG_VARIANTS" == all ]] || return 0
+  RT_VARIANT="$variant" launch_realtime grid_10 "$per" $DR "$domain" "${variant}_r$r" "${RT_STATUS_EVERY:-1}" "" \
+    realtime_hog "$rtflags" "$simflags"
+}
+
 if want hog; then
   if command -v stress-ng > /dev/null && chrt -f 10 true 2> /dev/null; then
-    log "realtime N = 10 under stress-ng --cpu 2, plain, --rt-priority 10 --lock-memory, and that with the agents in one process ($REPEATS runs each)"
     DR=${DR:-12}; [ $QUICK -eq 1 ] && DR=8
-    hog_s=$(( REPEATS * 4 * (DR + 20) + 30 ))
+    IFS=, read -r -a HOGB <<< "$HOG_BUILDS"
+    if [ "$HOG_VARIANTS" = all ]; then launches=8; else launches=$(tr , '\n' <<< "$HOG_VARIANTS" | wc -l); fi
+    launches=$(( launches + 2 * ${#HOGB[@]} ))
+    log "realtime N = 10 under stress-ng --cpu 2: the floor and $launches variants ($REPEATS runs each, interleaved)"
+    hog_s=$(( REPEATS * (launches * (DR + 20) + 3 * (DR + 2)) + 30 ))
     stress-ng --cpu 2 --timeout "${hog_s}s" > "$WORK/stress-ng.log" 2>&1 &
     hog=$!; track $hog
     saved_budget=$WAIT_BUDGET; WAIT_BUDGET=0  # the machine is busy on purpose
+    FIFO="--rt-priority 10 --lock-memory"
     for r in $(seq "$REPEATS"); do
-      launch_realtime grid_10 1 $DR 116 "hog_plain_r$r" 1 "" realtime_hog
-      launch_realtime grid_10 1 $DR 117 "hog_fifo_r$r" 1 "" realtime_hog "--rt-priority 10 --lock-memory"
-      launch_realtime grid_10 10 $DR 118 "hog_fifo_batched_r$r" 1 "" realtime_hog "--rt-priority 10 --lock-memory"
-      launch_realtime grid_10 1 $DR 119 "hog_fifo_sim_above_r$r" 1 "" realtime_hog "--rt-priority 10 --lock-memory" \
-        "--rt-priority 11 --lock-memory"
+      hog_floor_once fifo10_absolute --rt-priority 10 --lock-memory
+      hog_floor_once fifo10_relative --rt-priority 10 --lock-memory --sleep relative
+      hog_floor_once other_absolute
+      hog_variant plain 1 116 ""
+      hog_variant fifo 1 117 "$FIFO"
+      hog_variant fifo_batched 10 118 "$FIFO"
+      hog_variant fifo_sim_above 1 119 "$FIFO" "--rt-priority 11 --lock-memory"
+      RT_STATUS_EVERY=10 hog_variant fifo_status10 1 116 "$FIFO"
+      RT_AGENT_EXTRA="--sync timer" hog_variant fifo_timer 1 117 "$FIFO"
+      RT_RANK_FROM=29 hog_variant fifo_ranked 1 118 "$FIFO" "--rt-priority 30 --lock-memory"
+      RT_RANK_FROM=29 hog_variant fifo_batched_ranked 10 119 "$FIFO" "--rt-priority 30 --lock-memory"
+      for item in "${HOGB[@]}"; do
+        hl="${item%%=*}"
+        RT_BIN="${item#*=}" hog_variant "${hl}__fifo" 1 117 "$FIFO"
+        RT_BIN="${item#*=}" hog_variant "${hl}__fifo_batched" 10 118 "$FIFO"
+      done
     done
     WAIT_BUDGET=$saved_budget
     stop_and_reap $hog

@@ -7,3 +7,10 @@ target_include_directories(swarm_process PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_process
   PUBLIC swarm::dds swarm::scenario spdlog::spdlog CLI11::CLI11
   PRIVATE swarm::warnings)
+
+# Absolute-deadline sleeps for the realtime loops (sim_world's tick, the
+# agent's deadline loop): POSIX only, so the nodes link it too.
+add_library(swarm_pacing STATIC pacing.cpp)
+add_library(swarm::pacing ALIAS swarm_pacing)
+target_include_directories(swarm_pacing PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_pacing PRIVATE swarm::warnings)

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/translators.hpp"
+#include "process/pacing.hpp"
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
@@ -586,9 +587,12 @@ void SimWorldNode::apply_realtime_commands() {
 // milliseconds of wall time, so every command would look stale in simulated
 // time and every vehicle would enter failsafe at once (issue 9: a 0.8 s stall
 // did exactly that); and agents would see their latency grow in simulated time.
+// The sleep is absolute (clock_nanosleep TIMER_ABSTIME, process/pacing.hpp):
+// std::this_thread::sleep_until sleeps (deadline - now) relatively, and a
+// preemption between the two moves the tick by its length.
 void SimWorldNode::pace_realtime(Clock::time_point& next_wall, Clock::duration wall_period) {
   next_wall += wall_period;
-  std::this_thread::sleep_until(next_wall);
+  process::sleep_until(next_wall);
   const auto now = Clock::now();
   const auto late = now - next_wall;
   behind_run_ = late > wall_period / 2 ? behind_run_ + 1 : 0;
