@@ -7,11 +7,13 @@
 // thread of that policy and priority: no swarm figure can be better.
 //
 //   periodic_wakeup [--rate 100] [--duration 12] [--rt-priority 10] [--lock-memory] [--cpu LIST]
-//                   [--sleep absolute|relative] [--work-us 0] [--out floor.json]
+//                   [--sleep absolute|relative] [--spin-us 0] [--work-us 0] [--out floor.json]
 //
 // --sleep absolute: clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) (process/pacing.hpp);
 // relative: std::this_thread::sleep_until, which is a relative nanosleep of
 // (deadline - now), the pacing sim_world and the agent used before.
+// --spin-us: wake that much before each deadline and busy-wait the rest
+// (hides the timer's wake-up latency, not a pause of the whole virtual CPU).
 // --work-us: busy-wait that long after each wake-up (a cycle's compute).
 #include <time.h>
 
@@ -46,13 +48,15 @@ nlohmann::json summary(const std::vector<double>& v) {
 
 int main(int argc, char** argv) {
   CLI::App app{"periodic_wakeup: wake-up lateness and period error of a periodic thread"};
-  double rate_hz = 100.0, duration_s = 12.0, work_us = 0.0;
+  double rate_hz = 100.0, duration_s = 12.0, work_us = 0.0, spin_us = 0.0;
   std::string sleep_mode = "absolute", out_path;
   swarm::process::RealtimeFlags realtime;
   app.add_option("--rate", rate_hz, "wake-ups per second")->check(CLI::Range(1.0, 10000.0))->capture_default_str();
   app.add_option("--duration", duration_s, "seconds to run")->check(CLI::Range(0.1, 3600.0))->capture_default_str();
   app.add_option("--sleep", sleep_mode, "absolute (clock_nanosleep TIMER_ABSTIME) or relative (std::this_thread::sleep_until)")
       ->check(CLI::IsMember({"absolute", "relative"}))->capture_default_str();
+  app.add_option("--spin-us", spin_us, "wake this long before each deadline and busy-wait until it")
+      ->check(CLI::Range(0.0, 5000.0))->capture_default_str();
   app.add_option("--work-us", work_us, "busy-wait this long after each wake-up")->check(CLI::Range(0.0, 1e6))->capture_default_str();
   app.add_option("--out", out_path, "write the figures as JSON here");
   swarm::process::add_realtime_flags(app, realtime);
@@ -69,9 +73,12 @@ int main(int argc, char** argv) {
     auto deadline = Clock::now() + period;
     Clock::time_point last_wake{};
     std::size_t over_period = 0;
+    const auto spin = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::micro>(spin_us));
     for (std::size_t k = 0; k < cycles; ++k, deadline += period) {
-      if (absolute) swarm::process::sleep_until(deadline);
-      else std::this_thread::sleep_until(deadline);
+      if (absolute) swarm::process::sleep_until(deadline - spin);
+      else std::this_thread::sleep_until(deadline - spin);
+      while (Clock::now() < deadline) {
+      }
       const auto wake = Clock::now();
       if (k >= warmup) {
         late_us.push_back(std::chrono::duration<double, std::micro>(wake - deadline).count());
@@ -89,7 +96,7 @@ int main(int argc, char** argv) {
     sched_param param{};
     sched_getparam(0, &param);
     const nlohmann::json doc = {
-        {"rate_hz", rate_hz}, {"duration_s", duration_s}, {"sleep", sleep_mode}, {"work_us", work_us},
+        {"rate_hz", rate_hz}, {"duration_s", duration_s}, {"sleep", sleep_mode}, {"spin_us", spin_us}, {"work_us", work_us},
         {"policy", policy == SCHED_FIFO ? "SCHED_FIFO" : policy == SCHED_RR ? "SCHED_RR" : "SCHED_OTHER"},
         {"priority", param.sched_priority}, {"applied", applied}, {"cycles", late_us.size()},
         {"late_over_one_period", over_period}, {"lateness_us", summary(late_us)},

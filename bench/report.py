@@ -726,6 +726,8 @@ HOG_VARIANTS = [
     ("fifo_timer", "SCHED_FIFO 10, agents on their own timer (--sync timer)"),
     ("fifo_ranked", "SCHED_FIFO, sim_world 30, agent processes 29, 28, ... (one priority each)"),
     ("fifo_batched_ranked", "SCHED_FIFO, sim_world 30, the 10 agents in one process at 29"),
+    ("fifo_recorder_rt", "SCHED_FIFO 10, the recorder at SCHED_FIFO 5"),
+    ("fifo_batched_recorder_rt", "SCHED_FIFO 10, the 10 agents in one process, the recorder at SCHED_FIFO 5"),
 ]
 
 
@@ -750,7 +752,8 @@ def hog_floor_section(work):
     for label, es in by.items():
         fig = [e["figures"] for e in es]
         row = {"variant": label, "args": es[0]["args"], "runs": len(es), "policy": fig[0]["policy"],
-               "priority": fig[0]["priority"], "sleep": fig[0]["sleep"], "cycles": sum(x["cycles"] for x in fig),
+               "priority": fig[0]["priority"],
+               "sleep": fig[0]["sleep"] + (f" + {fig[0]['spin_us']:g} µs spin" if fig[0].get("spin_us") else ""), "cycles": sum(x["cycles"] for x in fig),
                "loadavg_end": [e.get("loadavg_end") for e in es]}
         for key in ("lateness_us", "period_error_us"):
             row[key] = {"p50": rnd(median([x[key]["p50"] for x in fig]), 1),
@@ -795,7 +798,8 @@ def main():
     for key in keys:
         rows, _ = realtime_section([r for r in hog_runs if r["variant"] == key])
         for row in rows:
-            row["variant"] = names.get(key, key)
+            build, _, base_key = key.rpartition("__")
+            row["variant"] = names.get(base_key, base_key) + (f", build '{build}'" if build else "")
             row["variant_key"] = key
             hog.append(row)
     doc = {

@@ -288,7 +288,8 @@ launch_realtime() {
   local simflags="${10:-$rtflags}"  # sim_world's own, if it differs (e.g. one priority above the agents)
   # The hog section's knobs (globals, empty by default): RT_VARIANT names the
   # variant for the report, RT_BIN flies another build's sim_world and agent,
-  # RT_AGENT_EXTRA adds agent flags, RT_RANK_FROM gives agent process g
+  # RT_AGENT_EXTRA adds agent flags, RT_REC_FLAGS the recorder's (it runs
+  # SCHED_OTHER otherwise), RT_RANK_FROM gives agent process g
   # (0, 1, ...) SCHED_FIFO priority RT_RANK_FROM - g instead of rtflags'.
   local bin="${RT_BIN:-$BUILD}"
   local dir="$WORK/$section/$label" scen="$SCEN/$name.yaml"
@@ -315,8 +316,9 @@ launch_realtime() {
       $aflags ${RT_AGENT_EXTRA:-} > "$dir/agent_${g//,/_}.log" 2>&1 &
     track $!; pids+=($!)
   done
+  # shellcheck disable=SC2086
   "$BUILD/ground_station/ground_station" --domain "$domain" --transport udp record "$scen" --run-dir "$dir" \
-    --duration "$duration" --quiet --idle-timeout 30 > "$dir/ground_station.out" 2> "$dir/ground_station.log" &
+    --duration "$duration" --quiet --idle-timeout 30 ${RT_REC_FLAGS:-} > "$dir/ground_station.out" 2> "$dir/ground_station.log" &
   local gs=$!; track $gs; pids+=($gs)
   printf '%s\n' "${pids[@]}" > "$dir/pids"
   sample_procs "$dir/samples" "@$dir/pids" & local sp=$!
@@ -330,7 +332,7 @@ launch_realtime() {
   for _ in $(seq 100); do kill -0 $gs 2>/dev/null || break; sleep 0.1; done
   stop_and_reap "${pids[@]:1}"
   stop_and_reap $sp
-  manifest "{\"section\": \"$section\", ${RT_VARIANT:+\"variant\": \"$RT_VARIANT\", }\"bin\": \"$bin\", \"agent_extra\": \"${RT_AGENT_EXTRA:-}\", \"rank_from\": \"${RT_RANK_FROM:-}\", \"prefix\": \"$prefix\", \"rtflags\": \"$rtflags\", \"simflags\": \"$simflags\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"realtime\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"agent_processes\": $nprocs, \"status_every\": $status_every, \"launcher\": \"bench/run_all.sh (recorder on udp)\", \"run_dir\": \"$dir\", \"samples\": \"$dir/samples\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
+  manifest "{\"section\": \"$section\", ${RT_VARIANT:+\"variant\": \"$RT_VARIANT\", }\"bin\": \"$bin\", \"agent_extra\": \"${RT_AGENT_EXTRA:-}\", \"recorder_flags\": \"${RT_REC_FLAGS:-}\", \"rank_from\": \"${RT_RANK_FROM:-}\", \"prefix\": \"$prefix\", \"rtflags\": \"$rtflags\", \"simflags\": \"$simflags\", \"label\": \"$label\", \"scenario\": \"$name\", \"clock\": \"realtime\", \"duration_s\": $duration, \"domain\": $domain, \"agents_per_process\": $per, \"agent_processes\": $nprocs, \"status_every\": $status_every, \"launcher\": \"bench/run_all.sh (recorder on udp)\", \"run_dir\": \"$dir\", \"samples\": \"$dir/samples\", \"t_launch\": $t0, \"t_end\": $t1, \"rc\": $rc, $(machine_fields $b0 $j0)}"
   log "  $label: sim rc $rc, $(grep -ho 'end at .*' "$dir/sim_world.log" 2>/dev/null | head -1 | cut -c1-160)"
 }
 
@@ -355,10 +357,13 @@ fi
 #   cycle; the agents on their own timer (--sync timer) instead of the state's
 #   arrival; one priority per process (sim_world 30, agent processes 29, 28,
 #   ...: a fixed order instead of first come first served), one per process and
-#   batched.
+#   batched; the recorder at SCHED_FIFO 5 (below the swarm, above the hog),
+#   one per process and batched.
 # And the floor beside them: bench/periodic_wakeup, a bare 100 Hz thread on
-# absolute deadlines (SCHED_FIFO 10; relative sleeps, the old pacing; and
-# SCHED_OTHER), the best any of the swarm's threads can wake on this machine.
+# absolute deadlines (SCHED_FIFO 10; relative sleeps, the old pacing;
+# SCHED_OTHER; and SCHED_FIFO waking 300 µs early and spinning to the
+# deadline, which leaves only the pauses of the virtual CPU itself), the best
+# any of the swarm's threads can wake on this machine.
 # --hog-builds LABEL=DIR,...: also the SCHED_FIFO variants (one per process,
 # batched) flown by each listed build, for a before/after in the same run.
 hog_floor_once() {  # LABEL PERIODIC_WAKEUP ARGS...
@@ -383,10 +388,10 @@ if want hog; then
   if command -v stress-ng > /dev/null && chrt -f 10 true 2> /dev/null; then
     DR=${DR:-12}; [ $QUICK -eq 1 ] && DR=8
     IFS=, read -r -a HOGB <<< "$HOG_BUILDS"
-    if [ "$HOG_VARIANTS" = all ]; then launches=8; else launches=$(tr , '\n' <<< "$HOG_VARIANTS" | wc -l); fi
+    if [ "$HOG_VARIANTS" = all ]; then launches=10; else launches=$(tr , '\n' <<< "$HOG_VARIANTS" | wc -l); fi
     launches=$(( launches + 2 * ${#HOGB[@]} ))
     log "realtime N = 10 under stress-ng --cpu 2: the floor and $launches variants ($REPEATS runs each, interleaved)"
-    hog_s=$(( REPEATS * (launches * (DR + 20) + 3 * (DR + 2)) + 30 ))
+    hog_s=$(( REPEATS * (launches * (DR + 20) + 4 * (DR + 2)) + 30 ))
     stress-ng --cpu 2 --timeout "${hog_s}s" > "$WORK/stress-ng.log" 2>&1 &
     hog=$!; track $hog
     saved_budget=$WAIT_BUDGET; WAIT_BUDGET=0  # the machine is busy on purpose
@@ -395,6 +400,7 @@ if want hog; then
       hog_floor_once fifo10_absolute --rt-priority 10 --lock-memory
       hog_floor_once fifo10_relative --rt-priority 10 --lock-memory --sleep relative
       hog_floor_once other_absolute
+      hog_floor_once fifo10_absolute_spin300 --rt-priority 10 --lock-memory --spin-us 300
       hog_variant plain 1 116 ""
       hog_variant fifo 1 117 "$FIFO"
       hog_variant fifo_batched 10 118 "$FIFO"
@@ -403,6 +409,8 @@ if want hog; then
       RT_AGENT_EXTRA="--sync timer" hog_variant fifo_timer 1 117 "$FIFO"
       RT_RANK_FROM=29 hog_variant fifo_ranked 1 118 "$FIFO" "--rt-priority 30 --lock-memory"
       RT_RANK_FROM=29 hog_variant fifo_batched_ranked 10 119 "$FIFO" "--rt-priority 30 --lock-memory"
+      RT_REC_FLAGS="--rt-priority 5 --lock-memory" hog_variant fifo_recorder_rt 1 116 "$FIFO"
+      RT_REC_FLAGS="--rt-priority 5 --lock-memory" hog_variant fifo_batched_recorder_rt 10 117 "$FIFO"
       for item in "${HOGB[@]}"; do
         hl="${item%%=*}"
         RT_BIN="${item#*=}" hog_variant "${hl}__fifo" 1 117 "$FIFO"
