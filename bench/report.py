@@ -724,6 +724,7 @@ HOG_VARIANTS = [
     ("fifo_sim_above", "SCHED_FIFO 10, sim_world at 11"),
     ("fifo_status10", "SCHED_FIFO 10, agent status every 10th cycle"),
     ("fifo_timer", "SCHED_FIFO 10, agents on their own timer (--sync timer)"),
+    ("fifo_batched_timer", "SCHED_FIFO 10, the 10 agents in one process on their own timer (--sync timer)"),
     ("fifo_ranked", "SCHED_FIFO, sim_world 30, agent processes 29, 28, ... (one priority each)"),
     ("fifo_batched_ranked", "SCHED_FIFO, sim_world 30, the 10 agents in one process at 29"),
     ("fifo_recorder_rt", "SCHED_FIFO 10, the recorder at SCHED_FIFO 5"),

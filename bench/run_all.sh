@@ -32,15 +32,17 @@
 #             and with SCHED_FIFO for sim_world and the agents (variants: see
 #             the section): sense-to-actuate p50/p99/max and loop-period error,
 #             beside the floor: a bare 100 Hz SCHED_FIFO thread's wake-up
-#             lateness and period error (build/bench/periodic_wakeup). With
-#             --hog-variants LIST only those (plain,fifo,fifo_batched,...);
+#             lateness and period error (build/bench/periodic_wakeup). By
+#             default the variants plain,fifo,fifo_batched,fifo_sim_above;
+#             --hog-variants LIST picks others (see the section), all = every one;
 #             with --hog-builds LABEL=DIR,... also the fifo and fifo_batched
 #             variants flown by each listed build (DIR/sim_world/sim_world,
 #             DIR/agents/agent), interleaved: before/after in one run
 # Discovery times come from every launch of the lockstep and realtime sections.
 #
 # DDS domains 110-129 only (113: ping-pong; 114-115: ablation over builds; 116-119: hog). Every process this script starts is stopped on
-# exit (trap), also on Ctrl-C. Total run time: ~10-13 minutes (--quick: ~4).
+# exit (trap), also on Ctrl-C. Total run time: ~12-15 minutes (--quick: ~5);
+# --hog-variants all adds ~12.
 set -uo pipefail
 
 source "$(dirname "${BASH_SOURCE[0]}")/../deploy/lib.sh"  # ROOT, BUILD, die, need_value, stop_pids
@@ -54,7 +56,7 @@ WORK=""
 ONLY="micro,lockstep,realtime,hog,ablation"
 ABLATION_BUILDS=""
 HOG_BUILDS=""
-HOG_VARIANTS=all
+HOG_VARIANTS=plain,fifo,fifo_batched,fifo_sim_above  # --hog-variants all: every variant of the section
 WAIT_BUDGET=120   # s, total time we may wait for other work on the machine to calm down
 
 while [ $# -gt 0 ]; do
@@ -355,15 +357,16 @@ fi
 #   one process (4 processes at one priority instead of 12); sim_world one
 #   priority above the agents; agent status every 10th cycle instead of every
 #   cycle; the agents on their own timer (--sync timer) instead of the state's
-#   arrival; one priority per process (sim_world 30, agent processes 29, 28,
+#   arrival, one per process and batched; one priority per process (sim_world 30, agent processes 29, 28,
 #   ...: a fixed order instead of first come first served), one per process and
 #   batched; the recorder at SCHED_FIFO 5 (below the swarm, above the hog),
 #   one per process and batched.
-# And the floor beside them: bench/periodic_wakeup, a bare 100 Hz thread on
-# absolute deadlines (SCHED_FIFO 10; relative sleeps, the old pacing;
-# SCHED_OTHER; and SCHED_FIFO waking 300 µs early and spinning to the
-# deadline, which leaves only the pauses of the virtual CPU itself), the best
-# any of the swarm's threads can wake on this machine.
+# The default is the first four (--hog-variants). And the floor beside them:
+# bench/periodic_wakeup, a bare 100 Hz thread on absolute deadlines
+# (SCHED_FIFO 10; that waking 300 µs early and spinning to the deadline, which
+# leaves only the pauses of the virtual CPU itself; with --hog-variants all
+# also relative sleeps, the old pacing, and SCHED_OTHER), the best any of the
+# swarm's threads can wake on this machine.
 # --hog-builds LABEL=DIR,...: also the SCHED_FIFO variants (one per process,
 # batched) flown by each listed build, for a before/after in the same run.
 hog_floor_once() {  # LABEL PERIODIC_WAKEUP ARGS...
@@ -388,25 +391,28 @@ if want hog; then
   if command -v stress-ng > /dev/null && chrt -f 10 true 2> /dev/null; then
     DR=${DR:-12}; [ $QUICK -eq 1 ] && DR=8
     IFS=, read -r -a HOGB <<< "$HOG_BUILDS"
-    if [ "$HOG_VARIANTS" = all ]; then launches=10; else launches=$(tr , '\n' <<< "$HOG_VARIANTS" | wc -l); fi
+    if [ "$HOG_VARIANTS" = all ]; then launches=11; else launches=$(tr , '\n' <<< "$HOG_VARIANTS" | wc -l); fi
     launches=$(( launches + 2 * ${#HOGB[@]} ))
     log "realtime N = 10 under stress-ng --cpu 2: the floor and $launches variants ($REPEATS runs each, interleaved)"
-    hog_s=$(( REPEATS * (launches * (DR + 20) + 4 * (DR + 2)) + 30 ))
+    hog_s=$(( REPEATS * (launches * (DR + 20) + 4 * (DR + 2)) + 30 ))  # an upper bound; stopped when done
     stress-ng --cpu 2 --timeout "${hog_s}s" > "$WORK/stress-ng.log" 2>&1 &
     hog=$!; track $hog
     saved_budget=$WAIT_BUDGET; WAIT_BUDGET=0  # the machine is busy on purpose
     FIFO="--rt-priority 10 --lock-memory"
     for r in $(seq "$REPEATS"); do
       hog_floor_once fifo10_absolute --rt-priority 10 --lock-memory
-      hog_floor_once fifo10_relative --rt-priority 10 --lock-memory --sleep relative
-      hog_floor_once other_absolute
       hog_floor_once fifo10_absolute_spin300 --rt-priority 10 --lock-memory --spin-us 300
+      if [ "$HOG_VARIANTS" = all ]; then
+        hog_floor_once fifo10_relative --rt-priority 10 --lock-memory --sleep relative
+        hog_floor_once other_absolute
+      fi
       hog_variant plain 1 116 ""
       hog_variant fifo 1 117 "$FIFO"
       hog_variant fifo_batched 10 118 "$FIFO"
       hog_variant fifo_sim_above 1 119 "$FIFO" "--rt-priority 11 --lock-memory"
       RT_STATUS_EVERY=10 hog_variant fifo_status10 1 116 "$FIFO"
       RT_AGENT_EXTRA="--sync timer" hog_variant fifo_timer 1 117 "$FIFO"
+      RT_AGENT_EXTRA="--sync timer" hog_variant fifo_batched_timer 10 118 "$FIFO"
       RT_RANK_FROM=29 hog_variant fifo_ranked 1 118 "$FIFO" "--rt-priority 30 --lock-memory"
       RT_RANK_FROM=29 hog_variant fifo_batched_ranked 10 119 "$FIFO" "--rt-priority 30 --lock-memory"
       RT_REC_FLAGS="--rt-priority 5 --lock-memory" hog_variant fifo_recorder_rt 1 116 "$FIFO"
