@@ -493,9 +493,17 @@ void SimWorldNode::run_lockstep(const std::atomic<bool>& stop, std::uint64_t end
   publish_state();
   log_progress();
   listeners_step_ = true;
-  lock.unlock();
-  publish_pending_mission();
-  lock.lock();
+  // The mission mirror goes out with mutex_ released (publish_pending_mission).
+  auto mirror_mission = [&] {
+    lock.unlock();
+    publish_pending_mission();
+    lock.lock();
+  };
+  auto advance_and_mirror = [&] {
+    lockstep_advance_locked();
+    mirror_mission();
+  };
+  mirror_mission();
   std::uint64_t watched_tick = world_.tick;
   auto tick_start = Clock::now();
   auto next_retransmit = tick_start + retransmit;
@@ -506,10 +514,7 @@ void SimWorldNode::run_lockstep(const std::atomic<bool>& stop, std::uint64_t end
       next_retransmit = tick_start + retransmit;
     }
     if (tick_answered_locked()) {
-      lockstep_advance_locked();
-      lock.unlock();
-      publish_pending_mission();
-      lock.lock();
+      advance_and_mirror();
       continue;
     }
     if (Clock::now() - tick_start > answer_timeout) {
@@ -531,10 +536,7 @@ void SimWorldNode::run_lockstep(const std::atomic<bool>& stop, std::uint64_t end
           publish_agent_event(msg::EVENT_AGENT_LOST, id, world_.tick);
         }
       }
-      lockstep_advance_locked();
-      lock.unlock();
-      publish_pending_mission();
-      lock.lock();
+      advance_and_mirror();
       continue;
     }
     commands_cv_.wait_until(lock, std::min(next_retransmit, tick_start + answer_timeout));
