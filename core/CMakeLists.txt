@@ -21,7 +21,7 @@ swarm_core_library(formation_stability SOURCES formation_stability.cpp DEPS form
 swarm_core_library(formation_metrics SOURCES formation_metrics.cpp DEPS formation)
 # mission: the mission and its changes; scenario: the file that gives the first one.
 swarm_core_library(mission SOURCES mission.cpp DEPS formation world)
-swarm_core_library(scenario SOURCES scenario.cpp DEPS mission formation world yaml-cpp)
+swarm_core_library(scenario SOURCES scenario.cpp scenario_summary.cpp DEPS mission formation world yaml-cpp)
 swarm_core_library(agent_cycle SOURCES agent_cycle.cpp DEPS formation_controller)
 swarm_core_library(link_faults SOURCES link_faults.cpp DEPS formation quadrotor_dynamics)
 swarm_core_library(inprocess_run SOURCES inprocess_run.cpp DEPS agent_cycle scenario formation_metrics world link_faults)

@@ -23,6 +23,12 @@ std::vector<std::string> validate_obstacles_clear_of(const std::vector<Obstacle>
   return problems;
 }
 
+std::string describe_planar_limits(const WorldLimits& limits) {
+  std::ostringstream s;
+  s << "x [" << limits.x_min << ", " << limits.x_max << "], y [" << limits.y_min << ", " << limits.y_max << "] m";
+  return s.str();
+}
+
 std::vector<std::string> validate_goal(const Vec2& goal, const WorldLimits& limits, const std::vector<Obstacle>& obstacles) {
   std::vector<std::string> problems;
   if (!goal.allFinite()) {
@@ -31,8 +37,7 @@ std::vector<std::string> validate_goal(const Vec2& goal, const WorldLimits& limi
   }
   if (!limits.contains(goal.x(), goal.y())) {
     std::ostringstream s;
-    s << "goal (" << goal.x() << ", " << goal.y() << ") is outside the world limits x [" << limits.x_min << ", "
-      << limits.x_max << "], y [" << limits.y_min << ", " << limits.y_max << "]";
+    s << "goal (" << goal.x() << ", " << goal.y() << ") is outside the world limits " << describe_planar_limits(limits);
     problems.push_back(s.str());
   }
   for (const auto& o : obstacles)
@@ -53,7 +58,12 @@ std::vector<std::string> validate_obstacles(const std::vector<Obstacle>& obstacl
       continue;
     }
     if (!(o.radius > 0)) problems.push_back(name + " radius must be > 0");
-    if (!limits.contains(o.center.x(), o.center.y())) problems.push_back(name + " centre is outside the world limits");
+    if (!limits.contains(o.center.x(), o.center.y())) {
+      std::ostringstream m;
+      m << name << " centre (" << o.center.x() << ", " << o.center.y() << ") is outside the world limits "
+        << describe_planar_limits(limits);
+      problems.push_back(m.str());
+    }
   }
   return problems;
 }

@@ -26,6 +26,10 @@ struct TimelineEvent {
   VehicleId leader = 0;         // kLeader
 };
 
+// The planar limits every position is checked against, as messages quote
+// them: "x [-5, 5], y [-5, 5] m".
+std::string describe_planar_limits(const WorldLimits& limits);
+
 // Problems with a goal or obstacle set against the world and each other; empty
 // when valid. Shared by the loader, the ground station and the agents.
 std::vector<std::string> validate_goal(const Vec2& goal, const WorldLimits& limits,

@@ -14,6 +14,8 @@
 namespace swarm {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 // Error messages are one line (the header's contract, logs and CLI output rely
 // on it); values echoed from the file, e.g. a YAML block scalar, may hold line breaks.
 std::string one_line(std::string text) {
@@ -77,13 +79,71 @@ std::vector<double> get_numbers(const YAML::Node& node, const std::string& path,
   return out;
 }
 
-void check_keys(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> allowed) {
+// Every key a scenario file may hold, per mapping: check_keys refuses any
+// other, and scenario_keys() lists them (docs/scenarios.md documents each, a
+// unit test keeps the two equal). "[]" marks a list's entries.
+struct KeySection {
+  const char* path;
+  std::vector<const char*> keys;
+};
+const std::vector<KeySection>& key_sections() {
+  static const std::vector<KeySection> sections = {
+      {"", {"name", "description", "world", "vehicle", "vehicles", "formation", "goal", "obstacles", "controller",
+            "agent", "run", "disturbances", "timeline"}},
+      {"world", {"limits", "physics_rate_hz", "state_rate_hz", "command_timeout_s", "collision_distance_m"}},
+      {"world.limits", {"x", "y", "z"}},
+      {"vehicle", {"mass_kg", "gravity_mps2", "ground_contact"}},
+      {"vehicles[]", {"id", "position", "yaw"}},
+      {"formation", {"name", "members", "leader", "distances", "edges", "shape", "spacing", "density", "gains",
+                     "collision_avoidance_distance"}},
+      {"formation.gains", {"k", "b"}},
+      {"formation.edges[]", {"i", "j", "distance"}},
+      {"goal", {"x", "y"}},
+      {"obstacles[]", {"id", "x", "y", "radius"}},
+      {"controller", {"altitude_setpoint_m", "nested_saturation", "altitude", "yaw", "obstacle", "safety",
+                      "gain_normalisation", "bending"}},
+      {"controller.nested_saturation", {"gains", "bounds", "bounds_order"}},
+      {"controller.altitude", {"kp", "kv", "max_thrust_ratio"}},
+      {"controller.yaw", {"kp", "kv"}},
+      {"controller.obstacle", {"k_rep", "influence_distance_m", "max_force_m"}},
+      {"controller.safety", {"enabled", "safe_distance_m", "obstacle_margin_m", "decay_rate_per_s",
+                             "decay_quadratic_per_m_s", "lookahead_s", "braking_deceleration_m_s2", "range_m",
+                             "sidestep", "max_speed_m_s"}},
+      {"controller.bending", {"enabled", "gain", "saturation_m", "trust", "collinear_tolerance"}},
+      {"agent", {"rate_hz", "input_timeout_s"}},
+      {"run", {"duration_s", "settle_tolerance_m", "settle_hold_s"}},
+      {"disturbances", {"wind_mps2", "gust_stddev_mps2", "gust_time_constant_s", "position_noise_m",
+                        "velocity_noise_mps", "seed"}},
+      {"timeline[]", {"at", "goal", "clear_goal", "obstacle_add", "obstacle_move", "obstacle_remove", "formation",
+                      "leader"}},
+      {"timeline[].obstacle_remove", {"id"}},
+  };
+  return sections;
+}
+
+// Keys that were removed, with what replaces them (refused with that message).
+const std::vector<std::pair<std::string, const char*>>& removed_keys() {
+  static const std::vector<std::pair<std::string, const char*>> removed = {
+      {"controller.vehicle_barrier", "was removed; separation is kept by controller.safety (docs/safety.md)"},
+  };
+  return removed;
+}
+
+// `node` must be a mapping of `section`'s keys (key_sections()); `path` is the
+// field path errors name ("vehicles[3]" for the section "vehicles[]").
+void check_keys(const YAML::Node& node, const std::string& path, const std::string& section) {
   if (!node.IsMap()) fail(path.empty() ? "scenario" : path, "expected a mapping (key: value lines)");
+  const auto& sections = key_sections();
+  const auto it = std::find_if(sections.begin(), sections.end(), [&](const KeySection& s) { return section == s.path; });
+  if (it == sections.end()) throw std::logic_error("check_keys: no key section '" + section + "'");
+  const std::vector<const char*>& allowed = it->keys;
   std::set<std::string> seen;
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     // yaml-cpp keeps the first of two equal keys and ignores the second without a word.
     if (!seen.insert(key).second) fail(join(path, key), "is given twice (the second would be ignored)");
+    for (const auto& [removed, message] : removed_keys())
+      if (join(section, key) == removed) fail(join(path, key), message);
     if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) == allowed.end()) {
       std::string list;
       for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
@@ -103,7 +163,7 @@ Vec2 get_xy(const YAML::Node& node, const std::string& path) {
     const auto v = get_numbers(node, path, 2, 2);
     return {v[0], v[1]};
   }
-  check_keys(node, path, {"x", "y"});
+  check_keys(node, path, "goal");
   if (!node["x"] || !node["y"]) fail(path, "needs both x and y");
   return {get_number(node, "x", path, 0), get_number(node, "y", path, 0)};
 }
@@ -111,11 +171,11 @@ Vec2 get_xy(const YAML::Node& node, const std::string& path) {
 Obstacle parse_obstacle(const YAML::Node& node, const std::string& path, bool id_only = false) {
   Obstacle o;
   if (id_only) {
-    check_keys(node, path, {"id"});
+    check_keys(node, path, "timeline[].obstacle_remove");
     o.id = get_id(node, "id", path);
     return o;
   }
-  check_keys(node, path, {"id", "x", "y", "radius"});
+  check_keys(node, path, "obstacles[]");
   for (const char* k : {"id", "x", "y", "radius"})
     if (!node[k]) fail(join(path, k), "is required");
   o.id = get_id(node, "id", path);
@@ -125,7 +185,7 @@ Obstacle parse_obstacle(const YAML::Node& node, const std::string& path, bool id
 }
 
 void parse_saturation(const YAML::Node& node, const std::string& path, NestedSaturationParams& p) {
-  check_keys(node, path, {"gains", "bounds", "bounds_order"});
+  check_keys(node, path, "controller.nested_saturation");
   if (node["gains"]) {
     const auto g = get_numbers(node["gains"], join(path, "gains"), 4, 4);
     for (int i = 0; i < 4; ++i) {
@@ -193,7 +253,7 @@ void formation_edges(const YAML::Node& e, const std::string& path, Formation& f)
   f.edges.clear();
   for (std::size_t k = 0; k < e.size(); ++k) {
     const std::string ep = join(path, "edges") + "[" + std::to_string(k) + "]";
-    check_keys(e[k], ep, {"i", "j", "distance"});
+    check_keys(e[k], ep, "formation.edges[]");
     f.edges.push_back({get_id(e[k], "i", ep), get_id(e[k], "j", ep), get_positive(e[k], "distance", ep, 0)});
   }
   f.name = "custom";
@@ -220,8 +280,7 @@ Formation formation_from_shape(const YAML::Node& node, const std::string& path, 
 // A `formation:` mapping; `previous` (a change) supplies what it leaves out.
 Formation parse_formation(const YAML::Node& node, const std::string& path, const std::vector<VehicleId>& ids,
                           const Formation* previous) {
-  check_keys(node, path, {"name", "members", "leader", "distances", "edges", "shape", "spacing", "density",
-                          "gains", "collision_avoidance_distance"});
+  check_keys(node, path, "formation");
   Formation f;
   if (previous) f = *previous;
   const std::vector<VehicleId> members = parse_members(node, path, ids, previous);
@@ -232,7 +291,7 @@ Formation parse_formation(const YAML::Node& node, const std::string& path, const
   if (kinds == 0 && !previous) fail(path, "needs distances (matrix), edges (list) or shape");
   PairGains gains = f.gains;
   if (node["gains"]) {
-    check_keys(node["gains"], join(path, "gains"), {"k", "b"});
+    check_keys(node["gains"], join(path, "gains"), "formation.gains");
     gains.k = get_positive(node["gains"], "k", join(path, "gains"), gains.k);
     gains.b = get_positive(node["gains"], "b", join(path, "gains"), gains.b);
   }
@@ -255,8 +314,7 @@ Formation parse_formation(const YAML::Node& node, const std::string& path, const
 }
 
 void parse_safety(const YAML::Node& node, const std::string& path, SafetyFilterParams& p) {
-  check_keys(node, path, {"enabled", "safe_distance_m", "obstacle_margin_m", "decay_rate_per_s", "decay_quadratic_per_m_s", "lookahead_s",
-                          "braking_deceleration_m_s2", "range_m", "sidestep", "max_speed_m_s"});
+  check_keys(node, path, "controller.safety");
   p.enabled = get<bool>(node, "enabled", path, p.enabled);
   p.safe_distance = get_positive(node, "safe_distance_m", path, p.safe_distance);
   p.obstacle_margin = get_non_negative(node, "obstacle_margin_m", path, p.obstacle_margin);
@@ -314,14 +372,14 @@ namespace {
 // ---- parse_scenario's steps, in file order; each fills its part of `s` ----
 
 void parse_world(const YAML::Node& w, Scenario& s) {
-  check_keys(w, "world", {"limits", "physics_rate_hz", "state_rate_hz", "command_timeout_s", "collision_distance_m"});
+  check_keys(w, "world", "world");
   s.world.physics_rate_hz = get_positive(w, "physics_rate_hz", "world", s.world.physics_rate_hz);
   s.world.state_rate_hz = get_positive(w, "state_rate_hz", "world", s.world.state_rate_hz);
   if (s.world.state_rate_hz > s.world.physics_rate_hz) fail("world.state_rate_hz", "must not exceed physics_rate_hz");
   s.world.command_timeout_s = get_positive(w, "command_timeout_s", "world", s.world.command_timeout_s);
   s.world.collision_distance = get_positive(w, "collision_distance_m", "world", s.world.collision_distance);
   if (const YAML::Node l = w["limits"]) {
-    check_keys(l, "world.limits", {"x", "y", "z"});
+    check_keys(l, "world.limits", "world.limits");
     auto range = [&](const char* k, double& lo, double& hi) {
       if (!l[k]) return;
       const auto v = get_numbers(l[k], std::string("world.limits.") + k, 2, 2);
@@ -336,7 +394,7 @@ void parse_world(const YAML::Node& w, Scenario& s) {
 }
 
 void parse_vehicle_model(const YAML::Node& v, Scenario& s) {
-  check_keys(v, "vehicle", {"mass_kg", "gravity_mps2", "ground_contact"});
+  check_keys(v, "vehicle", "vehicle");
   s.world.vehicle.mass = get_positive(v, "mass_kg", "vehicle", s.world.vehicle.mass);
   s.world.vehicle.gravity = get_positive(v, "gravity_mps2", "vehicle", s.world.vehicle.gravity);
   s.world.vehicle.ground_contact = get<bool>(v, "ground_contact", "vehicle", true);
@@ -350,16 +408,30 @@ void parse_vehicles(const YAML::Node& vs, Scenario& s) {
   std::set<VehicleId> seen;
   for (std::size_t i = 0; i < vs.size(); ++i) {
     const std::string p = "vehicles[" + std::to_string(i) + "]";
-    check_keys(vs[i], p, {"id", "position", "yaw"});
+    check_keys(vs[i], p, "vehicles[]");
     VehicleSpec spec;
     spec.id = get_id(vs[i], "id", p);
     if (!seen.insert(spec.id).second) fail(p + ".id", "vehicle id " + std::to_string(spec.id) + " is used twice");
     if (!vs[i]["position"]) fail(p + ".position", "is required");
     const auto pos = get_numbers(vs[i]["position"], p + ".position", 2, 3);
     spec.initial.position = {pos[0], pos[1], pos.size() > 2 ? pos[2] : 0.0};
-    if (!s.world.limits.contains(pos[0], pos[1])) fail(p + ".position", "is outside the world limits");
+    if (!s.world.limits.contains(pos[0], pos[1])) {
+      std::ostringstream m;
+      m << "(" << pos[0] << ", " << pos[1] << ") is outside the world limits " << describe_planar_limits(s.world.limits)
+        << " (world.limits)";
+      fail(p + ".position", m.str());
+    }
     if (spec.initial.position.z() < 0) fail(p + ".position", "z must be >= 0 (the ground)");
-    spec.initial.euler.z() = get_number(vs[i], "yaw", p, 0.0);
+    // Radians: the yaw law (eq. 28) turns psi back to 0 unwrapped, so a start
+    // outside [-pi, pi] would spin whole turns (and 90 is 90 rad, not degrees).
+    const double yaw = get_number(vs[i], "yaw", p, 0.0);
+    if (std::abs(yaw) > kPi) {
+      std::ostringstream m;
+      m << "is in radians and must be within [-3.14159, 3.14159] (got " << yaw << "; " << yaw << " degrees would be "
+        << yaw * kPi / 180.0 << ")";
+      fail(p + ".yaw", m.str());
+    }
+    spec.initial.euler.z() = yaw;
     s.vehicles.push_back(spec);
   }
   std::sort(s.vehicles.begin(), s.vehicles.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
@@ -393,35 +465,31 @@ void parse_mission(const YAML::Node& root, Scenario& s) {
 void parse_controller(const YAML::Node& c, Scenario& s) {
   ControllerConfig& cc = s.controller;
   if (c) {
-    check_keys(c, "controller", {"altitude_setpoint_m", "nested_saturation", "altitude", "yaw", "obstacle",
-                                 "vehicle_barrier", "safety", "gain_normalisation", "bending"});
+    check_keys(c, "controller", "controller");
     cc.altitude_setpoint = get_positive(c, "altitude_setpoint_m", "controller", cc.altitude_setpoint);
     if (c["nested_saturation"]) parse_saturation(c["nested_saturation"], "controller.nested_saturation", cc.position);
     if (const YAML::Node a = c["altitude"]) {
-      check_keys(a, "controller.altitude", {"kp", "kv", "max_thrust_ratio"});
+      check_keys(a, "controller.altitude", "controller.altitude");
       cc.altitude.kp = get_positive(a, "kp", "controller.altitude", cc.altitude.kp);
       cc.altitude.kv = get_positive(a, "kv", "controller.altitude", cc.altitude.kv);
       cc.altitude.max_thrust_ratio = get_positive(a, "max_thrust_ratio", "controller.altitude", cc.altitude.max_thrust_ratio);
       if (cc.altitude.max_thrust_ratio <= 1.0) fail("controller.altitude.max_thrust_ratio", "must be > 1 or the vehicle cannot hover");
     }
     if (const YAML::Node y = c["yaw"]) {
-      check_keys(y, "controller.yaw", {"kp", "kv"});
+      check_keys(y, "controller.yaw", "controller.yaw");
       cc.yaw.kp = get_positive(y, "kp", "controller.yaw", cc.yaw.kp);
       cc.yaw.kv = get_positive(y, "kv", "controller.yaw", cc.yaw.kv);
     }
     if (const YAML::Node o = c["obstacle"]) {
-      check_keys(o, "controller.obstacle", {"k_rep", "influence_distance_m", "max_force_m"});
+      check_keys(o, "controller.obstacle", "controller.obstacle");
       cc.obstacle.k_rep = get_positive(o, "k_rep", "controller.obstacle", cc.obstacle.k_rep);
       cc.obstacle.influence_distance = get_positive(o, "influence_distance_m", "controller.obstacle", cc.obstacle.influence_distance);
       cc.obstacle.max_force = get_positive(o, "max_force_m", "controller.obstacle", cc.obstacle.max_force);
     }
-    // Removed: the safety layer keeps every pair apart (docs/safety.md).
-    if (c["vehicle_barrier"])
-      fail("controller.vehicle_barrier", "was removed; separation is kept by controller.safety (docs/safety.md)");
     if (c["safety"]) parse_safety(c["safety"], "controller.safety", cc.safety);
     if (const YAML::Node b = c["bending"]) {
       const std::string path = "controller.bending";
-      check_keys(b, path, {"enabled", "gain", "saturation_m", "trust", "collinear_tolerance"});
+      check_keys(b, path, "controller.bending");
       cc.bending.enabled = get<bool>(b, "enabled", path, cc.bending.enabled);
       cc.bending.gain = get_positive(b, "gain", path, cc.bending.gain);
       cc.bending.saturation_m = get_positive(b, "saturation_m", path, cc.bending.saturation_m);
@@ -443,12 +511,12 @@ void parse_controller(const YAML::Node& c, Scenario& s) {
 
 void parse_agent_and_run(const YAML::Node& root, Scenario& s) {
   if (const YAML::Node a = root["agent"]) {
-    check_keys(a, "agent", {"rate_hz", "input_timeout_s"});
+    check_keys(a, "agent", "agent");
     s.agent.rate_hz = get_positive(a, "rate_hz", "agent", s.agent.rate_hz);
     s.agent.input_timeout_s = get_positive(a, "input_timeout_s", "agent", s.agent.input_timeout_s);
   }
   if (const YAML::Node r = root["run"]) {
-    check_keys(r, "run", {"duration_s", "settle_tolerance_m", "settle_hold_s"});
+    check_keys(r, "run", "run");
     s.run.duration_s = get_positive(r, "duration_s", "run", s.run.duration_s);
     s.run.settle_tolerance = get_positive(r, "settle_tolerance_m", "run", s.run.settle_tolerance);
     s.run.settle_hold_s = get_non_negative(r, "settle_hold_s", "run", s.run.settle_hold_s);
@@ -456,8 +524,7 @@ void parse_agent_and_run(const YAML::Node& root, Scenario& s) {
 }
 
 void parse_disturbances(const YAML::Node& d, Scenario& s) {
-  check_keys(d, "disturbances", {"wind_mps2", "gust_stddev_mps2", "gust_time_constant_s", "position_noise_m",
-                                 "velocity_noise_mps", "seed"});
+  check_keys(d, "disturbances", "disturbances");
   auto& dist = s.world.disturbances;
   if (d["wind_mps2"]) {
     const auto w = get_numbers(d["wind_mps2"], "disturbances.wind_mps2", 2, 2);
@@ -479,7 +546,7 @@ void parse_disturbances(const YAML::Node& d, Scenario& s) {
 // on top of `current` (the formation in force before it).
 TimelineEvent parse_timeline_event(const YAML::Node& t, const std::string& p, const Scenario& s,
                                    const Formation& current) {
-  check_keys(t, p, {"at", "goal", "clear_goal", "obstacle_add", "obstacle_move", "obstacle_remove", "formation", "leader"});
+  check_keys(t, p, "timeline[]");
   if (!t["at"]) fail(p + ".at", "is required (simulated seconds)");
   TimelineEvent e;
   e.time = get_non_negative(t, "at", p, 0);
@@ -491,6 +558,8 @@ TimelineEvent parse_timeline_event(const YAML::Node& t, const std::string& p, co
     const auto problems = validate_goal(e.goal, s.world.limits, {});
     if (!problems.empty()) fail(p + ".goal", problems.front());
   } else if (t["clear_goal"]) {
+    // Only `true`: the key's presence alone used to clear the goal, `false` too.
+    if (!get<bool>(t, "clear_goal", p, false)) fail(p + ".clear_goal", "write clear_goal: true (the only value it takes)");
     e.kind = Kind::kClearGoal;
   } else if (t["obstacle_add"]) {
     e.kind = Kind::kObstacleAdd;
@@ -528,19 +597,44 @@ void parse_timeline(const YAML::Node& t, Scenario& s) {
 
 }  // namespace
 
+namespace {
+
+// The first line (from 1) whose indentation holds a tab, 0 if none. YAML
+// forbids tabs there and yaml-cpp's words for it ("illegal map value") do not say so.
+std::size_t first_tab_indented_line(const std::string& text) {
+  std::istringstream lines(text);
+  std::string line;
+  for (std::size_t number = 1; std::getline(lines, line); ++number) {
+    const std::size_t indent_end = line.find_first_not_of(" \t");
+    if (line.substr(0, indent_end).find('\t') != std::string::npos) return number;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::vector<std::string> scenario_keys() {
+  std::vector<std::string> keys;
+  for (const KeySection& section : key_sections())
+    for (const char* key : section.keys) keys.push_back(join(section.path, key));
+  return keys;
+}
+
 Scenario parse_scenario(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
+    if (const std::size_t tab_line = first_tab_indented_line(text))
+      throw ScenarioError(source + ": line " + std::to_string(tab_line) +
+                          ": tabs are not allowed in YAML indentation (indent with spaces)");
     throw ScenarioError(source + ": not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + one_line(e.msg));
   }
   try {
     Scenario s;
     s.source = source;
     if (!root || root.IsNull()) fail("scenario", "file is empty");
-    check_keys(root, "", {"name", "description", "world", "vehicle", "vehicles", "formation", "goal", "obstacles",
-                          "controller", "agent", "run", "disturbances", "timeline"});
+    check_keys(root, "", "");
     s.name = get<std::string>(root, "name", "", "unnamed");
     s.description = get<std::string>(root, "description", "", "");
     if (root["world"]) parse_world(root["world"], s);

@@ -2,7 +2,7 @@
 // A scenario file (YAML): vehicles, world, mission, controller parameters,
 // faults and a timeline of mission changes. Loaded once, validated field by
 // field; any problem throws ScenarioError whose message names the field.
-// See deploy/scenarios/paper_delta.yaml for a fully commented example.
+// Every key, unit, default and range: docs/scenarios.md.
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -67,6 +67,16 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source 
 // leader and gains carry over unless given). Throws ScenarioError.
 Formation parse_formation_change(const std::string& yaml_mapping, const std::vector<VehicleId>& vehicles,
                                  const Formation& previous);
+
+// Every key a scenario file may hold, as dotted paths from the top ("world",
+// "world.limits.x", "vehicles[].yaw"; "[]" marks a list's entries). The
+// parser refuses any other key; docs/scenarios.md documents each one.
+std::vector<std::string> scenario_keys();
+
+// A screen of text on what a valid scenario flies (vehicles, world,
+// formation, goal, obstacles, controller options, disturbances, timeline,
+// duration): what `sim_world --check FILE` prints.
+std::string scenario_summary(const Scenario& scenario);
 
 // The scenario's mission at t = 0 (revision 1 of each item).
 Mission mission_from_scenario(const Scenario& scenario);

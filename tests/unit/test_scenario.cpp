@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -308,9 +309,9 @@ TEST(ParseScenario, TimelineErrorsNameTheEvent) {
   EXPECT_NE(error_of(base + "timeline:\n  - {at: 1, goal: {x: 1000, y: 0}}\n").find("timeline[0].goal"),
             std::string::npos);
 }
-
 }  // namespace
 }  // namespace swarm
+
 
 namespace swarm {
 namespace {
@@ -409,6 +410,109 @@ TEST(ScenarioStart, AnObstacleAddedOnAFlyingVehicleIsRefused) {
   EXPECT_TRUE(m.obstacles.empty()) << "the mission is unchanged";
   add.obstacle.center = {8.0, 8.0};
   EXPECT_TRUE(apply_event(m, add, sc.world.limits, sc.vehicle_ids(), positions).empty());
+}
+
+
+// --- docs/scenarios.md, the reference page, against the loader ---------------
+
+std::string reference_page() {
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/docs/scenarios.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The keys of the page's reference tables: rows "| `world.limits.x` | ..." after "## Reference".
+std::set<std::string> keys_on_page(const std::string& page) {
+  std::set<std::string> keys;
+  std::istringstream lines(page.substr(page.find("\n## Reference")));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| `", 0) != 0) continue;
+    const std::size_t end = line.find('`', 3);
+    if (end != std::string::npos) keys.insert(line.substr(3, end - 3));
+  }
+  return keys;
+}
+
+// The page's ```yaml blocks: each is a whole scenario.
+std::vector<std::string> yaml_blocks(const std::string& page) {
+  std::vector<std::string> blocks;
+  for (std::size_t start = page.find("```yaml\n"); start != std::string::npos; start = page.find("```yaml\n", start)) {
+    start += 8;
+    const std::size_t end = page.find("```", start);
+    blocks.push_back(page.substr(start, end - start));
+    start = end;
+  }
+  return blocks;
+}
+
+TEST(ScenarioReference, PageListsExactlyTheKeysTheLoaderAccepts) {
+  const std::string page = reference_page();
+  ASSERT_NE(page.find("\n## Reference"), std::string::npos) << "docs/scenarios.md has no '## Reference' section";
+  const std::set<std::string> documented = keys_on_page(page);
+  const std::vector<std::string> accepted_list = scenario_keys();
+  const std::set<std::string> accepted(accepted_list.begin(), accepted_list.end());
+  EXPECT_GT(accepted.size(), 90u);  // the table is the loader's whole vocabulary
+  for (const auto& key : accepted) EXPECT_TRUE(documented.count(key)) << key << ": accepted by the loader, not on docs/scenarios.md";
+  for (const auto& key : documented) EXPECT_TRUE(accepted.count(key)) << key << ": on docs/scenarios.md, refused by the loader";
+}
+
+// Every key the table names is one the loader acts on: a misspelt neighbour of it is refused.
+TEST(ScenarioReference, LoaderRefusesKeysOutsideTheTable) {
+  EXPECT_NE(error_of(kMinimal + "world: {physics_rate: 1000}\n").find("world.physics_rate: unknown key"), std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "controller: {safety: {enable: false}}\n").find("controller.safety.enable: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of(kMinimal + "timeline:\n  - {at: 1, obstacle_remove: {id: 1, x: 0}}\n")
+                .find("timeline[0].obstacle_remove.x: unknown key (allowed here: id)"),
+            std::string::npos);
+}
+
+TEST(ScenarioReference, EveryYamlBlockOnThePageLoadsAndTheTemplateNamesEveryKey) {
+  const std::string page = reference_page();
+  const std::vector<std::string> blocks = yaml_blocks(page);
+  ASSERT_GE(blocks.size(), 2u) << "the template and the worked example";
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    try {
+      parse_scenario(blocks[i], "docs/scenarios.md yaml block " + std::to_string(i + 1));
+    } catch (const ScenarioError& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+  // The template (the first block) shows every key, some commented out.
+  for (const std::string& key : scenario_keys()) {
+    const std::string last = key.substr(key.find_last_of(".]") == std::string::npos ? 0 : key.find_last_of(".]") + 1);
+    EXPECT_NE(blocks.front().find(last + ":"), std::string::npos) << key << " missing in the template";
+  }
+}
+
+TEST(ParseScenario, YawIsRadiansWithinPlusMinusPi) {
+  const std::string two = "formation:\n  distances: [[0, 2], [2, 0]]\nvehicles:\n  - {id: 1, position: [0, 0]}\n";
+  EXPECT_DOUBLE_EQ(parse_scenario(two + "  - {id: 2, position: [2, 0], yaw: -3.14159}\n").vehicles[1].initial.euler.z(),
+                   -3.14159);
+  EXPECT_NE(error_of(two + "  - {id: 2, position: [2, 0], yaw: 3.2}\n").find("vehicles[1].yaw: is in radians"),
+            std::string::npos);
+}
+
+TEST(ScenarioSummary, NamesWhatTheFileFlies) {
+  const Scenario s = parse_scenario(R"(
+name: four
+vehicles:
+  - {id: 7, position: [6, 0]}
+  - {id: 1, position: [0, 0]}
+  - {id: 2, position: [2, 0]}
+  - {id: 3, position: [4, 0]}
+formation: {shape: line, spacing: 2}
+goal: [10, 1]
+obstacles:
+  - {id: 4, x: 5, y: 5, radius: 0.5}
+timeline:
+  - {at: 30, clear_goal: true}
+)", "four.yaml");
+  const std::string text = scenario_summary(s);
+  for (const char* part : {"four.yaml: valid scenario 'four'", "4 (ids 1-3, 7)", "'line', 4 members, leader 1",
+                           "goal         (10, 1)", "4 at (5, 5) r 0.5 m", "at 30 s: goal cleared",
+                           "120 s simulated at most"})
+    EXPECT_NE(text.find(part), std::string::npos) << part << " missing in:\n" << text;
 }
 
 }  // namespace

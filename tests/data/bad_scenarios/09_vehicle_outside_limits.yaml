@@ -1,4 +1,4 @@
-# expect: vehicles[0].position
+# expect: vehicles[0].position: (9, 0) is outside the world limits x [-5, 5], y [-5, 5] m
 world:
   limits: {x: [-5, 5], y: [-5, 5], z: [0, 5]}
 vehicles:

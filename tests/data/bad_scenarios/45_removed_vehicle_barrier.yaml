@@ -1,4 +1,4 @@
-# expect: controller.vehicle_barrier
+# expect: controller.vehicle_barrier: was removed
 vehicles:
   - {id: 1, position: [0, 0, 0]}
   - {id: 2, position: [2, 0, 0]}
