@@ -56,3 +56,12 @@ add_test(NAME sanitizer_triage_fast_dds_only_passes COMMAND ${Python3_EXECUTABLE
 set_tests_properties(sanitizer_triage_fast_dds_only_passes PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "triage: 0 report\\(s\\) in our code, 2 in third-party")
 swarm_unit_test(test_dashboard_model SOURCES test_dashboard_model.cpp DEPS dashboard_model nlohmann_json::nlohmann_json)
+
+# Every link, path and #anchor README.md and docs/*.md name exists
+# (tests/docs/check_links.py); the negative control is a tree with four broken ones.
+add_test(NAME docs_links COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs/check_links.py ${PROJECT_SOURCE_DIR})
+add_test(NAME docs_links_finds_broken_references COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/docs/check_links.py
+  ${PROJECT_SOURCE_DIR}/tests/data/docs_links_broken)
+set_tests_properties(docs_links PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION ", 0 problem\\(s\\)")
+set_tests_properties(docs_links_finds_broken_references PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "check_links: [0-9]+ links and paths in 2 pages, 4 problem\\(s\\)")
