@@ -69,8 +69,9 @@ DMIN="${BASH_REMATCH[1]}"; DMAX="${BASH_REMATCH[2]}"
 [ -f "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
 command -v openssl >/dev/null || die "openssl not found (apt-get install openssl)"
 require_exes sim_world/sim_world
-mapfile -t IDS < <("$BUILD/sim_world/sim_world" "$SCENARIO" --print-ids --log-level warn) && [ ${#IDS[@]} -gt 0 ] ||
-  die "cannot read the vehicle ids of '$SCENARIO' (sim_world's message above)"
+# The simulator's check of the scenario: a bad file ends here with its one-line message.
+IDS_TEXT="$("$BUILD/sim_world/sim_world" --print-ids "$SCENARIO")" || exit $?
+mapfile -t IDS <<< "$IDS_TEXT"
 
 # Topic names from the contract: `const string kTopicGoal = "swarm/mission/goal";`.
 IDL="$ROOT/idl/swarm.idl"

@@ -77,9 +77,10 @@ while IFS= read -r line; do
 done <<< "$PLAN"
 has_role() { local r; for r in "${ROLES[@]}"; do [ "$r" = "$1" ] && return 0; done; return 1; }
 require_exes sim_world/sim_world agents/agent ground_station/ground_station
-# The simulator parses and validates the scenario (a bad one ends here with its message).
-[ -n "$DURATION" ] || DURATION="$("$BUILD/sim_world/sim_world" "$SCENARIO" --print-duration --log-level warn)" ||
-  die "cannot read run.duration_s of '$SCENARIO'"
+# The simulator's check of the scenario (sim_world --check): a bad file ends
+# here with its one-line message, exit 2.
+SCENARIO_DURATION="$("$BUILD/sim_world/sim_world" --print-duration "$SCENARIO")" || exit $?
+[ -n "$DURATION" ] || DURATION="$SCENARIO_DURATION"
 NAME="$(basename "$SCENARIO" .yaml)"
 [ -n "$RUN_DIR" ] || RUN_DIR="$OUT/$NAME-$HOST-$(date +%Y%m%d-%H%M%S)-$$"
 mkdir -p "$RUN_DIR" || die "cannot create $RUN_DIR"

@@ -110,12 +110,11 @@ RT=("${LOCK_MEMORY[@]}")
 [ -n "$RT_PRIORITY" ] && RT+=(--rt-priority "$RT_PRIORITY")
 require_exes sim_world/sim_world agents/agent ground_station/ground_station
 
-# Vehicle ids and duration from the simulator, which parses and validates the
-# scenario (a bad one ends here with its message).
-mapfile -t IDS < <("$BUILD/sim_world/sim_world" "$SCENARIO" --print-ids --log-level warn) && [ ${#IDS[@]} -gt 0 ] ||
-  die "cannot read the vehicle ids of '$SCENARIO' (sim_world's message above)"
-[ -n "$DURATION" ] || DURATION="$("$BUILD/sim_world/sim_world" "$SCENARIO" --print-duration --log-level warn)" ||
-  die "cannot read run.duration_s of '$SCENARIO'"
+# Vehicle ids and duration from the simulator's check of the scenario
+# (sim_world --check): a bad file ends here with its one-line message, exit 2.
+IDS_TEXT="$("$BUILD/sim_world/sim_world" --print-ids "$SCENARIO")" || exit $?
+mapfile -t IDS <<< "$IDS_TEXT"
+[ -n "$DURATION" ] || DURATION="$("$BUILD/sim_world/sim_world" --print-duration "$SCENARIO")" || exit $?
 DUR_ARGS=(--duration "$DURATION")
 # --agents-per-process auto: a lockstep batch is fastest with few agent
 # processes (each process is hand-offs per tick on a few cores; 25 per process

@@ -9,6 +9,28 @@
 #include "process/realtime.hpp"
 #include "sim_world/sim_world_node.hpp"
 
+namespace {
+
+// --check, --print-ids, --print-duration: the scenario loaded and validated as
+// a run loads it, nothing started. A bad file is its one-line message and exit 2.
+int check_scenario(const std::string& path, bool print_ids, bool print_duration) {
+  using swarm::process::code;
+  using swarm::process::ExitCode;
+  try {
+    const swarm::Scenario scenario = swarm::load_scenario(path);
+    if (print_ids)
+      for (const swarm::VehicleId id : scenario.vehicle_ids()) std::cout << id << "\n";
+    if (print_duration) std::cout << scenario.run.duration_s << "\n";
+    if (!print_ids && !print_duration) std::cout << swarm::scenario_summary(scenario);
+    return code(ExitCode::kOk);
+  } catch (const swarm::ScenarioError& e) {
+    std::cerr << e.what() << "\n";
+    return code(ExitCode::kUsage);
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"sim_world: the world simulator. Integrates every vehicle's quadrotor dynamics (eqs. 2-7, RK4) at the "
                "physics rate, publishes swarm/state at the state rate, applies each vehicle's latest command from "
@@ -42,12 +64,16 @@ int main(int argc, char** argv) {
   app.add_option("--command-faults", command_faults,
                  "lockstep: the same on the commands each agent answers (a delayed command takes effect later, a "
                  "lost one leaves the previous one held)");
-  bool print_ids = false, print_duration = false;
-  app.add_flag("--print-ids", print_ids, "print the scenario's vehicle ids, one per line, and exit (for launch scripts)");
-  app.add_flag("--print-duration", print_duration, "print the scenario's run.duration_s and exit (for launch scripts)");
+  bool check = false, print_ids = false, print_duration = false;
+  app.add_flag("--check", check,
+               "validate the scenario and print a summary of it (vehicles, formation, obstacles, timeline, duration), "
+               "starting nothing; exit 0, or its one-line error and exit 2 (docs/scenarios.md)");
+  app.add_flag("--print-ids", print_ids, "as --check, but print only the vehicle ids, one per line (for launch scripts)");
+  app.add_flag("--print-duration", print_duration, "as --check, but print only run.duration_s (for launch scripts)");
   swarm::process::add_common_flags(app, common);
   swarm::process::add_realtime_flags(app, realtime);
   if (const auto exit_code = swarm::process::parse_command_line(app, argc, argv)) return *exit_code;
+  if (check || print_ids || print_duration) return check_scenario(scenario_path, print_ids, print_duration);
   using swarm::process::code;
   using swarm::process::ExitCode;
   swarm::process::setup_logging("sim_world", common.log_level);
@@ -66,12 +92,6 @@ int main(int argc, char** argv) {
   }
   return swarm::process::run_guarded([&] {
     const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
-    if (print_ids || print_duration) {
-      if (print_ids)
-        for (const swarm::VehicleId id : scenario.vehicle_ids()) std::cout << id << "\n";
-      if (print_duration) std::cout << scenario.run.duration_s << "\n";
-      return swarm::process::code(swarm::process::ExitCode::kOk);
-    }
     // Before the participant: its threads inherit the policy and the affinity.
     if (const auto applied = swarm::process::apply_realtime(realtime); !applied.empty()) spdlog::info("real-time: {}", applied);
     const auto dds_options = swarm::process::participant_options(common, "sim_world");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "core/mission.hpp"
 #include "core/scenario.hpp"
@@ -48,6 +49,48 @@ TEST(BadInput, LaunchedProcessFailingAtStartEndsTheLaunchWithItsMessage) {
   EXPECT_EQ(code, 1) << out;  // -1: the agents and the recorder waited forever before the fix
   EXPECT_TRUE(contains(out, "sim_world ended with exit code 2")) << out;
   EXPECT_TRUE(contains(out, "drop")) << out;  // sim_world's own line naming the bad item
+}
+
+std::string bad_scenario(const std::string& name) { return source_dir() + "/tests/data/bad_scenarios/" + name; }
+
+std::size_t line_count(const std::string& text) {
+  std::size_t lines = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines += line.empty() ? 0 : 1;
+  return lines;
+}
+
+// sim_world --check: a summary of a good file, one line and exit 2 for a bad one.
+TEST(BadInput, CheckCommandSummarisesOrGivesOneLine) {
+  const std::string dir = scratch_dir("bad_check");
+  const auto [code, out] = run({exe("sim_world/sim_world"), "--check", scenario("paper_obstacle.yaml")}, dir, "good");
+  EXPECT_EQ(code, 0) << out;
+  for (const char* part : {"valid scenario 'paper_obstacle'", "vehicles     3 (ids 1-3)", "goal         (", "obstacles    1",
+                           "run          "})
+    EXPECT_TRUE(contains(out, part)) << part << " missing in: " << out;
+  EXPECT_LE(line_count(out), 24u) << "more than a screen: " << out;
+  for (const auto& [file, message] : std::vector<std::pair<std::string, std::string>>{
+           {"46_yaw_in_degrees.yaml", "is in radians"},
+           {"47_tab_indentation.yaml", "line 6: tabs are not allowed in YAML indentation"},
+           {"09_vehicle_outside_limits.yaml", "outside the world limits x [-5, 5], y [-5, 5] m"}}) {
+    const auto [bad_code, bad_out] = run({exe("sim_world/sim_world"), "--check", bad_scenario(file)}, dir, "bad");
+    EXPECT_EQ(bad_code, 2) << file << ": " << bad_out;
+    EXPECT_EQ(line_count(bad_out), 1u) << file << ": " << bad_out;
+    EXPECT_TRUE(contains(bad_out, message)) << file << ": " << bad_out;
+  }
+}
+
+// The launcher checks the file with sim_world and ends with that line alone
+// (it added "cannot read the vehicle ids" before).
+TEST(BadInput, LauncherGivesOneLineForABadScenario) {
+  const std::string dir = scratch_dir("bad_launcher_scenario");
+  const auto [code, out] = run({"/bin/bash", run_swarm(), bad_scenario("47_tab_indentation.yaml"), "--build-dir",
+                                build_dir(), "--run-dir", dir + "/run"},
+                               dir, "launcher");
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_EQ(line_count(out), 1u) << out;
+  EXPECT_TRUE(contains(out, "tabs are not allowed in YAML indentation")) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/run")) << "a run directory for a file that cannot fly";
 }
 
 TEST(BadInput, DirectoryAsScenario) {
