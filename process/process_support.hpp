@@ -16,7 +16,7 @@
 
 namespace swarm::process {
 
-// The exit codes of every executable (README "Running things").
+// The exit codes of every executable (docs/running.md, "Exit codes").
 enum class ExitCode : int {
   kOk = 0,
   kFailure = 1,       // a runtime error (DDS, I/O), printed as one line
