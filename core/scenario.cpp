@@ -154,7 +154,7 @@ void check_keys(const YAML::Node& node, const std::string& path, const std::stri
 
 VehicleId get_id(const YAML::Node& node, const std::string& key, const std::string& path) {
   const double v = get_number(node, key, path, -1);
-  if (v < 1 || v != std::floor(v) || v > 1e6) fail(join(path, key), "must be a whole number >= 1");
+  if (v < 1 || v != std::floor(v) || v > 1e6) fail(join(path, key), "must be a whole number from 1 to 1000000");
   return static_cast<VehicleId>(v);
 }
 
