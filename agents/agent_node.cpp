@@ -286,7 +286,6 @@ bool AgentNode::lockstep_cycle(const msg::SwarmState& s, bool may_wait) {
 }
 
 void AgentNode::answer_views(const msg::SwarmState& s, std::int64_t now) {
-  // The same decisions as core/inprocess_run.cpp's faulted branch.
   history_.add(s.tick(), snapshot_);
   std::uint64_t oldest_view = s.tick();
   for (auto& a : agents_) {
@@ -299,9 +298,8 @@ void AgentNode::answer_views(const msg::SwarmState& s, std::int64_t now) {
     const StateView view{it->has_state(), it->state_tick(), it->fresh(), 0.0};
     // A view only moves forward; without one yet, any tick in flight may come.
     oldest_view = view.has_state ? std::min(oldest_view, view.tick) : 0;
-    const AgentInput input = classify_agent_input(view, s.tick(), scenario_.world.tick_period(), input_timeout_s_);
-    const std::vector<VehicleSnapshot>* held = view.has_state ? history_.find(view.tick) : nullptr;
-    if (input == AgentInput::kNone || input == AgentInput::kTimedOut || !held) {
+    const auto* held = faulted_view_states(view, s.tick(), scenario_.world.tick_period(), input_timeout_s_, history_);
+    if (!held) {
       answer_not_commanding(a, s, now);
       continue;
     }

@@ -24,5 +24,7 @@ swarm_core_library(mission SOURCES mission.cpp DEPS formation world)
 swarm_core_library(scenario SOURCES scenario.cpp DEPS mission formation world yaml-cpp)
 swarm_core_library(agent_cycle SOURCES agent_cycle.cpp DEPS formation_controller)
 swarm_core_library(link_faults SOURCES link_faults.cpp DEPS formation quadrotor_dynamics)
-swarm_core_library(inprocess_run SOURCES inprocess_run.cpp DEPS agent_cycle scenario formation_metrics world link_faults)
+# mission_keeper: the mission a run flies and its changes per tick (sim_world, the in-process runner).
+swarm_core_library(mission_keeper SOURCES mission_keeper.cpp DEPS mission scenario formation world)
+swarm_core_library(inprocess_run SOURCES inprocess_run.cpp DEPS agent_cycle scenario mission_keeper formation_metrics world link_faults)
 swarm_core_library(campaign SOURCES campaign.cpp DEPS inprocess_run scenario formation yaml-cpp)

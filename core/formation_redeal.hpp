@@ -9,8 +9,9 @@
 // dealt again from where the vehicles are now, and the swarm converges from
 // there. Only formations made from a named shape (Formation::layout) are
 // re-dealt: the paper's explicit distance matrices never are. Pure: the
-// caller (sim_world, the in-process runner) owns the watch and applies the
-// formation it returns as a new formation revision.
+// mission keeper (core/mission_keeper.hpp, in sim_world and the in-process
+// runner) owns the watch and applies the formation it returns as a new
+// formation revision.
 #include <optional>
 #include <utility>
 #include <vector>

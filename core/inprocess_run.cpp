@@ -3,109 +3,140 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/mission_keeper.hpp"
+
 namespace swarm {
+namespace {
 
-RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
-  std::vector<std::pair<VehicleId, QuadState>> initial;
-  for (const auto& v : sc.vehicles) initial.emplace_back(v.id, v.initial);
-  WorldState world = make_world(initial, sc.world);
-  Mission mission = mission_from_scenario(sc);
-  world.obstacles = mission.obstacles;
-  const auto ids = sc.vehicle_ids();
-  std::map<VehicleId, LocalFormation> local;
-  auto rebuild_local = [&] {
-    local.clear();
-    for (VehicleId id : ids) local[id] = local_formation(mission.formation, id, sc.controller.gain_normalisation, sc.controller.bending);
-  };
-  rebuild_local();
-
-  RunResult result;
-  static_cast<RunStatistics&>(result) = RunStatistics(sc.run.settle_tolerance, sc.run.settle_hold_s);
-  const double duration = opt.duration_s >= 0 ? opt.duration_s : sc.run.duration_s;
-  const auto total_ticks = static_cast<std::uint64_t>(std::llround(duration * sc.world.state_rate_hz));
-  std::size_t next_event = 0;
-  std::vector<VehicleSnapshot> snapshot(world.vehicles.size());
-  const bool faulted = opt.state_faults || opt.command_faults;
-  SimulatedTimeFaults faults(opt.state_faults.value_or(LinkFaultSpec{}), opt.command_faults.value_or(LinkFaultSpec{}),
-                             ids, sc.world.tick_period());
-  StateHistory<std::vector<VehicleSnapshot>> history;
-
-  RedealWatch redeal(sc.redeal);
-  std::vector<std::pair<VehicleId, Vec2>> planar;
-  for (std::uint64_t tick = 0; tick <= total_ticks; ++tick) {
-    // Mission timeline at this tick's time (applied before the agents look),
-    // then the keeper's re-deal of a stalled shape, as sim_world does them.
-    planar.clear();
-    for (const auto& v : world.vehicles) planar.emplace_back(v.id, v.state.position.head<2>());
-    while (next_event < sc.timeline.size() && sc.timeline[next_event].time <= world.time + 1e-9) {
-      if (apply_event(mission, sc.timeline[next_event], sc.world.limits, ids, planar).empty()) {
-        world.obstacles = mission.obstacles;
-        rebuild_local();
-        redeal.restart(world.time);
-      }
-      ++next_event;
-    }
-    if (auto next = redeal.update(world.time, mission.formation, planar)) {
-      mission.formation = std::move(*next);
-      ++mission.revisions.formation;
-      rebuild_local();
-    }
-    for (std::size_t i = 0; i < world.vehicles.size(); ++i) {
-      const SimVehicle& v = world.vehicles[i];
-      snapshot[i] = {v.id, measured_state(world, v, sc.world), v.mode};
-    }
-    std::map<VehicleId, Eigen::Vector3d> positions;
-    for (const auto& v : world.vehicles) positions[v.id] = v.state.position;
-    const FormationMetrics metrics = compute_metrics(positions, mission.formation, mission.goal, mission.obstacles);
-    if (opt.on_tick) opt.on_tick(world.time, metrics);
-    const bool settled = result.update(world.time, metrics);
-    result.ticks = tick;
-
-    RunSample sample;
-    const bool record = opt.record_every_ticks > 0 && tick % static_cast<std::uint64_t>(opt.record_every_ticks) == 0;
-    if (!faulted) {
-      for (VehicleId id : ids) {
-        const AgentCycleResult r = agent_cycle(id, snapshot, local[id], mission.goal, mission.obstacles, sc.controller);
-        apply_command(world, id, r.command);
-        if (record) sample.commands[id] = r.command;
-      }
-    } else {
-      // What sim_world and the agents do in lockstep with simulated-time faults.
-      history.add(tick, snapshot);
-      std::uint64_t oldest_view = tick;
-      for (VehicleId id : ids) {
-        const StateView view = faults.publish_state(id, tick);
-        const AgentInput input = classify_agent_input(view, tick, sc.world.tick_period(), sc.agent.input_timeout_s);
-        const std::vector<VehicleSnapshot>* held = view.has_state ? history.find(view.tick) : nullptr;
-        // A view only moves forward; without one yet, any tick in flight may come.
-        oldest_view = view.has_state ? std::min(oldest_view, view.tick) : 0;
-        if (input == AgentInput::kNone || input == AgentInput::kTimedOut || !held) {
-          faults.not_commanding(id);
-          continue;
-        }
-        const AgentCycleResult r = agent_cycle(id, *held, local[id], mission.goal, mission.obstacles, sc.controller);
-        if (!r.self_found) continue;
-        faults.send_command(id, tick, input == AgentInput::kFresh ? view.phase : 0.0, r.command);
-        if (record) sample.commands[id] = r.command;
-      }
-      for (VehicleId id : ids)
-        if (const auto c = faults.command_due(id, tick)) apply_command(world, id, *c);
-      history.forget_before(oldest_view);
-    }
-    if (record) {
-      sample.time = world.time;
-      sample.vehicles = snapshot;
-      sample.metrics = metrics;
-      result.samples.push_back(std::move(sample));
-    }
-    if ((settled && opt.stop_when_settled && sc.timeline_done_at(world.time)) || tick == total_ticks) break;
-    auto events = advance_tick(world, sc.world);
-    result.events.insert(result.events.end(), events.begin(), events.end());
+// One run's state and its per-tick steps, in the order sim_world and the
+// agents take them in lockstep.
+class InProcessRun {
+ public:
+  InProcessRun(const Scenario& sc, const InProcessOptions& opt)
+      : sc_(sc),
+        opt_(opt),
+        ids_(sc.vehicle_ids()),
+        keeper_(sc),
+        world_(initial_world(sc, keeper_.mission())),
+        snapshot_(world_.vehicles.size()),
+        faulted_(opt.state_faults || opt.command_faults),
+        faults_(opt.state_faults.value_or(LinkFaultSpec{}), opt.command_faults.value_or(LinkFaultSpec{}), ids_,
+                sc.world.tick_period()) {
+    rebuild_local();
+    static_cast<RunStatistics&>(result_) = RunStatistics(sc.run.settle_tolerance, sc.run.settle_hold_s);
   }
-  result.link_faults = faults.counters();
-  result.final_mission = mission;
-  for (const auto& v : world.vehicles) result.final_vehicles.push_back({v.id, v.state, v.mode});
-  return result;
+
+  RunResult run() {
+    const double duration = opt_.duration_s >= 0 ? opt_.duration_s : sc_.run.duration_s;
+    const auto total_ticks = static_cast<std::uint64_t>(std::llround(duration * sc_.world.state_rate_hz));
+    for (std::uint64_t tick = 0; tick <= total_ticks; ++tick) {
+      // The mission at this tick's time, applied before the agents look.
+      const KeeperUpdate kept = keeper_.update(world_);
+      result_.mission_notes.insert(result_.mission_notes.end(), kept.notes.begin(), kept.notes.end());
+      if (kept.changed) rebuild_local();
+      take_snapshot();
+      const FormationMetrics metrics = measure();
+      const bool settled = result_.update(world_.time, metrics);
+      result_.ticks = tick;
+      RunSample sample;
+      const bool record = opt_.record_every_ticks > 0 && tick % static_cast<std::uint64_t>(opt_.record_every_ticks) == 0;
+      if (faulted_) command_through_faults(tick, record ? &sample : nullptr);
+      else command_directly(record ? &sample : nullptr);
+      if (record) {
+        sample.time = world_.time;
+        sample.vehicles = snapshot_;
+        sample.metrics = metrics;
+        result_.samples.push_back(std::move(sample));
+      }
+      if ((settled && opt_.stop_when_settled && sc_.timeline_done_at(world_.time)) || tick == total_ticks) break;
+      auto events = advance_tick(world_, sc_.world);
+      result_.events.insert(result_.events.end(), events.begin(), events.end());
+    }
+    result_.link_faults = faults_.counters();
+    result_.final_mission = keeper_.mission();
+    for (const auto& v : world_.vehicles) result_.final_vehicles.push_back({v.id, v.state, v.mode});
+    return std::move(result_);
+  }
+
+ private:
+  void rebuild_local() {
+    const Mission& mission = keeper_.mission();
+    local_.clear();
+    for (VehicleId id : ids_)
+      local_[id] = local_formation(mission.formation, id, sc_.controller.gain_normalisation, sc_.controller.bending);
+  }
+
+  // What the simulator publishes at this tick: the measured states.
+  void take_snapshot() {
+    for (std::size_t i = 0; i < world_.vehicles.size(); ++i) {
+      const SimVehicle& v = world_.vehicles[i];
+      snapshot_[i] = {v.id, measured_state(world_, v, sc_.world), v.mode};
+    }
+  }
+
+  // The tick's metrics from the true positions, before the agents act.
+  FormationMetrics measure() const {
+    const Mission& mission = keeper_.mission();
+    std::map<VehicleId, Eigen::Vector3d> positions;
+    for (const auto& v : world_.vehicles) positions[v.id] = v.state.position;
+    const FormationMetrics metrics = compute_metrics(positions, mission.formation, mission.goal, mission.obstacles);
+    if (opt_.on_tick) opt_.on_tick(world_.time, metrics);
+    return metrics;
+  }
+
+  // Every agent acts on this tick's states; its command applies at once.
+  void command_directly(RunSample* sample) {
+    const Mission& mission = keeper_.mission();
+    for (VehicleId id : ids_) {
+      const AgentCycleResult r = agent_cycle(id, snapshot_, local_[id], mission.goal, mission.obstacles, sc_.controller);
+      apply_command(world_, id, r.command);
+      if (sample) sample->commands[id] = r.command;
+    }
+  }
+
+  // What sim_world and the agents do in lockstep with simulated-time faults:
+  // each agent acts on the states its view holds, its command applies when
+  // its link delivers it.
+  void command_through_faults(std::uint64_t tick, RunSample* sample) {
+    const Mission& mission = keeper_.mission();
+    history_.add(tick, snapshot_);
+    std::uint64_t oldest_view = tick;
+    for (VehicleId id : ids_) {
+      const StateView view = faults_.publish_state(id, tick);
+      // A view only moves forward; without one yet, any tick in flight may come.
+      oldest_view = view.has_state ? std::min(oldest_view, view.tick) : 0;
+      const auto* held = faulted_view_states(view, tick, sc_.world.tick_period(), sc_.agent.input_timeout_s, history_);
+      if (!held) {
+        faults_.not_commanding(id);
+        continue;
+      }
+      const AgentCycleResult r = agent_cycle(id, *held, local_[id], mission.goal, mission.obstacles, sc_.controller);
+      if (!r.self_found) continue;
+      faults_.send_command(id, tick, view.fresh ? view.phase : 0.0, r.command);
+      if (sample) sample->commands[id] = r.command;
+    }
+    for (VehicleId id : ids_)
+      if (const auto c = faults_.command_due(id, tick)) apply_command(world_, id, *c);
+    history_.forget_before(oldest_view);
+  }
+
+  const Scenario& sc_;
+  const InProcessOptions& opt_;
+  const std::vector<VehicleId> ids_;
+  MissionKeeper keeper_;
+  WorldState world_;
+  std::map<VehicleId, LocalFormation> local_;
+  std::vector<VehicleSnapshot> snapshot_;
+  const bool faulted_;
+  SimulatedTimeFaults faults_;
+  StateHistory<std::vector<VehicleSnapshot>> history_;
+  RunResult result_;
+};
+
+}  // namespace
+
+RunResult run_in_process(const Scenario& scenario, const InProcessOptions& options) {
+  return InProcessRun(scenario, options).run();
 }
 
 }  // namespace swarm

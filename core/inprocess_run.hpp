@@ -11,6 +11,7 @@
 #include "core/formation_metrics.hpp"
 #include "core/link_faults.hpp"
 #include "core/mission.hpp"
+#include "core/mission_keeper.hpp"
 #include "core/scenario.hpp"
 #include "core/world.hpp"
 
@@ -47,6 +48,7 @@ struct RunResult : RunStatistics {
   Mission final_mission;
   std::vector<VehicleSnapshot> final_vehicles;  // true states at the last tick
   LinkFaultCounters link_faults;    // with state_faults / command_faults
+  std::vector<MissionNote> mission_notes;  // the keeper's timeline events applied or refused, re-deals
 };
 
 RunResult run_in_process(const Scenario& scenario, const InProcessOptions& options = {});

@@ -213,4 +213,17 @@ class StateHistory {
   std::deque<std::pair<std::uint64_t, Snapshot>> entries_;
 };
 
+// The states an agent acts on at tick k when its link is faulted (the agents'
+// answers to sim_world's lockstep views, the in-process runner): those of the
+// tick its view holds; null when it answers "not commanding" instead: nothing
+// received yet, the held state older than the input timeout, or that tick no
+// longer in `history`.
+template <typename Snapshot>
+const Snapshot* faulted_view_states(const StateView& view, std::uint64_t k, double period_s, double input_timeout_s,
+                                    const StateHistory<Snapshot>& history) {
+  const AgentInput input = classify_agent_input(view, k, period_s, input_timeout_s);
+  if (input == AgentInput::kNone || input == AgentInput::kTimedOut) return nullptr;
+  return history.find(view.tick);
+}
+
 }  // namespace swarm

@@ -58,6 +58,31 @@ std::vector<std::string> validate_obstacles(const std::vector<Obstacle>& obstacl
   return problems;
 }
 
+MissionItems newer_items(const MissionRevisions& held, const MissionRevisions& seen) {
+  return {seen.formation > held.formation, seen.goal > held.goal, seen.obstacles > held.obstacles};
+}
+
+MissionItems adopt_newer(Mission& mission, const Mission& received) {
+  const MissionItems newer = newer_items(mission.revisions, received.revisions);
+  if (newer.formation) {
+    mission.formation = received.formation;
+    mission.revisions.formation = received.revisions.formation;
+  }
+  if (newer.goal) {
+    mission.goal = received.goal;
+    mission.revisions.goal = received.revisions.goal;
+  }
+  if (newer.obstacles) {
+    mission.obstacles = received.obstacles;
+    mission.revisions.obstacles = received.revisions.obstacles;
+  }
+  return newer;
+}
+
+MissionRevisions superseding(const MissionRevisions& running) {
+  return {running.formation + 1, running.goal + 1, running.obstacles + 1};
+}
+
 std::vector<std::string> apply_event(Mission& m, const TimelineEvent& e, const WorldLimits& limits,
                                      const std::vector<VehicleId>& vehicles,
                                      const std::vector<std::pair<VehicleId, Vec2>>& positions) {

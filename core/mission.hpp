@@ -60,6 +60,23 @@ struct Mission {
   MissionRevisions revisions{1, 1, 1};  // a scenario's mission is revision 1 of each
 };
 
+// Which items of a mission (a change, a difference between revisions).
+struct MissionItems {
+  bool formation = false;
+  bool goal = false;
+  bool obstacles = false;
+  bool any() const { return formation || goal || obstacles; }
+};
+// The items whose revision in `seen` is newer than in `held`.
+MissionItems newer_items(const MissionRevisions& held, const MissionRevisions& seen);
+// Takes each item of `received` whose revision is newer than `mission`'s
+// (with that revision): the newest wins wherever it arrives from. Returns
+// the items taken.
+MissionItems adopt_newer(Mission& mission, const Mission& received);
+// The revisions that supersede `running` item by item: what a mission
+// published over a running one carries.
+MissionRevisions superseding(const MissionRevisions& running);
+
 // Applies a timeline event (or an injected change of the same kind) to the
 // mission, bumping the changed item's revision. Returns the problems that make
 // it invalid (and leaves the mission unchanged) or an empty list.

@@ -125,10 +125,7 @@ void GroundStationNode::adopt_or_publish_mission(const RecordOptions& opt, const
   }
   if (!seen || opt.publish_mission == "always") {
     Mission m = mission_from_scenario(scenario_);
-    const auto r = mission_listener_->revisions();
-    m.revisions.formation = std::max<std::uint64_t>(1, r.formation + (r.formation > 0));
-    m.revisions.goal = std::max<std::uint64_t>(1, r.goal + (r.goal > 0));
-    m.revisions.obstacles = std::max<std::uint64_t>(1, r.obstacles + (r.obstacles > 0));
+    m.revisions = superseding(mission_listener_->revisions());
     // Made only when needed: an observer (record --publish-mission never)
     // has no mission writer, and its DDS Security permissions grant none.
     if (!mission_publisher_) mission_publisher_ = std::make_unique<dds::MissionPublisher>(*participant_);
@@ -156,13 +153,13 @@ bool GroundStationNode::drain(Recording& run) {
 // Mission changes, logged with the time of the latest state.
 void GroundStationNode::handle_mission(Recording& run) {
   const dds::MissionRevisions r = mission_listener_->revisions();
-  const dds::MissionRevisions& seen = run.seen_revisions;
-  if (r.formation == seen.formation && r.goal == seen.goal && r.obstacles == seen.obstacles) return;
+  // The listener's revisions only grow: a changed item is a newer one.
+  const MissionItems changed = newer_items(run.seen_revisions, r);
+  if (!changed.any()) return;
   run.mission = mission_listener_->mission();
   const Mission& m = run.mission;
-  run.recorder.record_mission(run.last_time, m, r.goal != seen.goal, r.obstacles != seen.obstacles,
-                              r.formation != seen.formation);
-  if (seen.formation > 0 && !run.options.quiet) {
+  run.recorder.record_mission(run.last_time, m, changed.goal, changed.obstacles, changed.formation);
+  if (run.seen_revisions.formation > 0 && !run.options.quiet) {
     spdlog::info("t={:.2f} mission now: formation '{}' rev {}, goal {} rev {}, {} obstacles rev {}", run.last_time,
                  m.formation.name, r.formation, m.goal ? fmt::format("({:.2f}, {:.2f})", m.goal->x(), m.goal->y()) : "none",
                  r.goal, m.obstacles.size(), r.obstacles);
