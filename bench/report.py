@@ -351,7 +351,7 @@ def lockstep_section(runs, micro):
     for (scenario, per), rs in sorted(group_by(runs, lambda r: (r["scenario"], r["agents_per_process"])).items(),
                                        key=lambda kv: (kv[0][0] != "paper_delta", kv[0][0], kv[0][1])):
         ok = [r for r in rs if r.get("stats")]
-        speeds = [r["stats"]["speed_factor"] for r in ok]
+        speeds = [r["stats"]["real_time_factor"] for r in ok]
         inproc = inprocess_speed(micro, scenario)
         inproc_cpu = inprocess_speed(micro, scenario, "sim_s_per_cpu_s")
         sf = median(speeds)
@@ -402,7 +402,7 @@ def realtime_run(r):
     return {
         "label": r["label"], "vehicles": n, "agents_per_process": r["agents_per_process"],
         "agent_processes": r.get("agent_processes"), "status_every": r.get("status_every"),
-        "completed": r.get("completed"), "sim_time_s": sim_time, "speed_factor": rnd(s.get("speed_factor"), 4),
+        "completed": r.get("completed"), "sim_time_s": sim_time, "speed_factor": rnd(s.get("real_time_factor"), 4),
         "sim_late_ticks": s.get("late_ticks"), "sim_late_ticks_pct": rnd(100.0 * (s.get("late_ticks") or 0) / ticks, 3),
         "agent_cycles_expected": int(expected), "agent_overruns": overruns,
         "agent_overruns_incl_shutdown": r.get("agent_overruns"),
@@ -492,8 +492,8 @@ def ablation_section(runs):
         ok = [r for r in rs if r.get("stats")]
         rows.append({"variant": label, "recorder": rs[0].get("recorder"), "status_every": rs[0].get("status_every"),
                      "transport": rs[0].get("transport"), "agents_per_process": rs[0].get("agents_per_process"),
-                     "runs": len(rs), "speed_factor_median": rnd(median([r["stats"]["speed_factor"] for r in ok]), 2),
-                     "speed_factor_runs": [rnd(r["stats"]["speed_factor"], 2) for r in ok],
+                     "runs": len(rs), "speed_factor_median": rnd(median([r["stats"]["real_time_factor"] for r in ok]), 2),
+                     "speed_factor_runs": [rnd(r["stats"]["real_time_factor"], 2) for r in ok],
                      "latency_ms_p50_median": rnd(median([r["stats"]["latency_ms"]["p50"] for r in ok]), 3),
                      "machine_busy_pct_median": rnd(median([r.get("machine_busy_pct") for r in rs]), 1)})
     order = ["baseline", "no_recorder", "no_status", "no_recorder_no_status", "udp_only", "one_process_no_recorder_no_status"]
@@ -513,8 +513,8 @@ def ablation_builds_section(runs):
         ok = [r for r in rs if r.get("stats")]
         rows.append({"change": label, "scenario": scenario, "agents_per_process": per, "launcher": rs[0].get("launcher"),
                      "runs": len(rs), "completed_runs": sum(1 for r in ok if r.get("completed")),
-                     "speed_factor_median": rnd(median([r["stats"]["speed_factor"] for r in ok]), 2),
-                     "speed_factor_runs": [rnd(r["stats"]["speed_factor"], 2) for r in ok],
+                     "speed_factor_median": rnd(median([r["stats"]["real_time_factor"] for r in ok]), 2),
+                     "speed_factor_runs": [rnd(r["stats"]["real_time_factor"], 2) for r in ok],
                      "tick_us_median": rnd(median([r.get("tick_us") for r in ok]), 1),
                      "rtt_us_p50_median": rnd(median([(r.get("rtt") or {}).get("rtt_us", {}).get("p50") for r in rs]), 1),
                      "tick_in_round_trips_median": rnd(median([r.get("tick_in_round_trips") for r in ok]), 2),

@@ -78,6 +78,6 @@ int main(int argc, char** argv) {
     swarm::dds::clean_stale_shared_memory_at_start();  // files of killed processes (dds/shm_cleanup.hpp)
     auto& stop = swarm::process::install_stop_handlers();
     swarm::SimWorldNode node(scenario, options, dds_options);
-    return node.run(stop);
+    return code(node.run(stop) ? ExitCode::kOk : ExitCode::kInterrupted);
   });
 }

@@ -39,6 +39,7 @@ swarm_unit_test(test_formation_redeal SOURCES test_formation_redeal.cpp DEPS swa
 swarm_unit_test(test_slot_assignment SOURCES test_slot_assignment.cpp DEPS swarm::formation swarm::formation_metrics swarm::scenario)
 swarm_unit_test(test_pacing SOURCES test_pacing.cpp DEPS swarm::pacing)
 swarm_unit_test(test_mission_keeper SOURCES test_mission_keeper.cpp DEPS swarm::mission_keeper swarm::link_faults swarm::scenario)
+swarm_unit_test(test_sim_world_parts SOURCES test_sim_world_parts.cpp DEPS swarm::sim_world_parts nlohmann_json::nlohmann_json)
 
 # deploy/sanitizers/triage.py decides which ThreadSanitizer reports fail a
 # sanitizer run: a report in our code must fail it (a real race and a
