@@ -11,6 +11,8 @@ cd "$ROOT"
 "$ROOT/deploy/setup_deploy.sh"
 # The browser tier (ctest -L browser): puppeteer-core from npm, for Debian's chromium.
 "$ROOT/deploy/setup_browser.sh"
+# The MCAP export and its test (ctest -R mcap): @mcap/core and Foxglove's ROS 2 decoders from npm.
+"$ROOT/deploy/setup_mcap.sh"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 fi

@@ -3,7 +3,7 @@
 # container image and compose. Shell scripts: they skip with the reason
 # printed (exit 77, reported by ctest as Skipped) where they cannot run (not
 # root, no namespaces, no Docker daemon), never pass silently.
-# DDS domain ids 219-232 (219-227 taken; deploy/measure_discovery.sh uses 230).
+# DDS domain ids 219-232 (219-227 taken; 229: tests/mcap; deploy/measure_discovery.sh uses 230).
 set(SWARM_DEPLOY_TESTS
   "netns_three_hosts\;219\;three_hosts"
   "netns_shared_ip_private_shm\;220\;shared_ip"
