@@ -40,12 +40,13 @@ void SettleTracker::update(double time, double max_error) {
   if (last_exceeded.size() != thresholds.size())
     last_exceeded.assign(thresholds.size(), std::numeric_limits<double>::quiet_NaN());
   if (std::isnan(first_time)) first_time = time;
+  latest_time = time;
   for (std::size_t i = 0; i < thresholds.size(); ++i)
     if (max_error > thresholds[i]) last_exceeded[i] = time;
 }
 
 double SettleTracker::settle_time(std::size_t i) const {
-  if (i >= last_exceeded.size()) return std::numeric_limits<double>::quiet_NaN();
+  if (i >= last_exceeded.size() || last_exceeded[i] == latest_time) return std::numeric_limits<double>::quiet_NaN();
   return std::isnan(last_exceeded[i]) ? first_time : last_exceeded[i];
 }
 

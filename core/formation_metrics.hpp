@@ -36,15 +36,18 @@ struct FormationMetrics {
 FormationMetrics compute_metrics(const std::map<VehicleId, Eigen::Vector3d>& positions, const Formation& formation,
                                  const std::optional<Vec2>& goal, const std::vector<Obstacle>& obstacles);
 
-// Settle times as the issue defines them: the last time the max pair error
-// exceeded a threshold. Caller owns it and feeds every sample in time order.
+// Settle times: the last time the max pair error exceeded a threshold, after
+// which it stayed within it. Caller owns it and feeds every sample in time order.
 struct SettleTracker {
   std::vector<double> thresholds{0.1, 0.05};  // m
   std::vector<double> last_exceeded;           // sim s; NaN: never exceeded
   double first_time = std::numeric_limits<double>::quiet_NaN();
+  double latest_time = std::numeric_limits<double>::quiet_NaN();
   void update(double time, double max_error);
-  // The settle time for thresholds[i]: last exceed time (or the first sample
-  // time if never exceeded). NaN before any sample.
+  // The settle time for thresholds[i]: the last exceed time, or the first
+  // sample's time if never exceeded. NaN before any sample and when the
+  // latest sample still exceeds it (the error never settled within it; the
+  // latest exceed time would be the end of the run, not a settle time).
   double settle_time(std::size_t i) const;
 };
 

@@ -95,10 +95,22 @@ TEST(SettleTracker, LastTimeAboveEachThreshold) {
   EXPECT_DOUBLE_EQ(t.settle_time(0), 1.0);
   EXPECT_DOUBLE_EQ(t.settle_time(1), 4.0);
   EXPECT_TRUE(std::isnan(t.settle_time(2))) << "no such threshold";
-  // Exactly at the threshold is not "exceeded".
+  // Exactly at the threshold is not "exceeded"; above it at the latest
+  // sample means not settled within it (null in summary.json), not "settled
+  // at the end time".
   t.update(6.0, 0.1);
   EXPECT_DOUBLE_EQ(t.settle_time(0), 1.0);
-  EXPECT_DOUBLE_EQ(t.settle_time(1), 6.0);
+  EXPECT_TRUE(std::isnan(t.settle_time(1))) << "0.1 m > 0.05 m at the latest sample";
+  t.update(7.0, 0.04);
+  EXPECT_DOUBLE_EQ(t.settle_time(1), 6.0) << "within 0.05 m again from the next sample on";
+}
+
+// An unsettled run: the error exceeds both thresholds until its last sample.
+TEST(SettleTracker, ExceededAtTheLatestSampleIsNotSettled) {
+  SettleTracker t;
+  for (double time : {0.0, 4.0, 8.0, 12.0}) t.update(time, 0.5);
+  EXPECT_TRUE(std::isnan(t.settle_time(0))) << "not 12.0, the end time";
+  EXPECT_TRUE(std::isnan(t.settle_time(1)));
 }
 
 TEST(SettleTracker, NeverExceededGivesFirstSampleTime) {
