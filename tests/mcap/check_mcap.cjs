@@ -91,14 +91,29 @@ async function main() {
   });
   expect(row === rows.length, `states: ${row} vehicle samples decoded, states.csv has ${rows.length}`);
 
-  // status.csv: an AgentStatus and a ControlCommand per row.
+  // status.csv: an AgentStatus and a ControlCommand per row. The rows are
+  // in arrival order (agents answer in any order), the messages in time
+  // order: matched by time and vehicle.
   const status = csv("status.csv");
   const statuses = topic("/swarm/agent_status", status.length), commands = topic("/swarm/command", status.length);
-  status.forEach((r, k) => {
-    const s = (statuses[k] || {}).value || {}, c = (commands[k] || {}).value || {};
+  const byKey = (list, id) => {
+    const m = new Map();
+    for (const x of list) {
+      const key = `${x.logTime}/${id(x.value)}`;
+      if (!m.has(key)) m.set(key, []);
+      m.get(key).push(x);
+    }
+    return m;
+  };
+  const statusByKey = byKey(statuses, (v) => v.vehicle_id), commandByKey = byKey(commands, (v) => v.vehicle_id);
+  status.forEach((r) => {
+    const key = `${stamp(r.t)}/${Number(r.id)}`;
+    const sm = (statusByKey.get(key) || []).shift(), cm = (commandByKey.get(key) || []).shift();
+    expect(sm && cm, `status t=${r.t} vehicle ${r.id}: no message at that time for that vehicle`);
+    const s = (sm || {}).value || {}, c = (cm || {}).value || {};
     const where = `status t=${r.t} vehicle ${r.id}`;
     expect(sameInt(r.id, s.vehicle_id) && sameInt(r.id, c.vehicle_id), `${where}: vehicle ids ${s.vehicle_id} ${c.vehicle_id}`);
-    expect(same(r.t, s.sim_time) && statuses[k].logTime === stamp(r.t), `${where}: sim_time ${s.sim_time}`);
+    expect(same(r.t, s.sim_time), `${where}: sim_time ${s.sim_time}`);
     expect(same(r.fx, s.force.x) && same(r.fy, s.force.y), `${where}: force ${s.force.x} ${s.force.y}`);
     for (const k2 of ["thrust", "tau_theta", "tau_phi", "tau_psi"])
       expect(same(r[k2], s[k2]) && same(r[k2], c[k2]), `${where}: ${k2} ${r[k2]} decoded as ${s[k2]} / ${c[k2]}`);
