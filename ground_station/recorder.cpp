@@ -219,10 +219,14 @@ std::string summary_json(const RunSummary& s) {
   o["goal_error_m"] = number(s.final_metrics.goal_error);
   o["min_pair_separation_m"] = number(s.min_separation);
   o["min_obstacle_clearance_m"] = s.min_obstacle_clearance < 1e8 ? number(s.min_obstacle_clearance) : Json(nullptr);
-  o["real_time_factor"] = s.real_time_factor >= 0 ? number(s.real_time_factor) : Json(nullptr);
-  o["real_time_factor_min_1s"] = s.real_time_factor_min_1s >= 0 ? number(s.real_time_factor_min_1s) : Json(nullptr);
-  o["late_ticks"] = s.late_ticks;
-  o["slow_windows"] = s.slow_windows;
+  // The simulator's pace over the recorded span [start_time_s, end_time_s]
+  // only; sim_stats.json's real_time_factor and late_ticks cover the
+  // simulator's whole run, which goes on after the recorder stops.
+  o["recorded_real_time_factor"] = s.real_time_factor >= 0 ? number(s.real_time_factor) : Json(nullptr);
+  o["recorded_real_time_factor_min_1s"] =
+      s.real_time_factor_min_1s >= 0 ? number(s.real_time_factor_min_1s) : Json(nullptr);
+  o["recorded_late_ticks"] = s.late_ticks;
+  o["recorded_slow_windows"] = s.slow_windows;
   o["collisions"] = s.collisions;
   o["failsafe_events"] = s.failsafe_events;
   o["out_of_bounds_events"] = s.out_of_bounds_events;
@@ -257,8 +261,12 @@ std::string summary_table(const RunSummary& s) {
       << ", " << s.final_goal->y() << ")\n";
   o << " min pair separation     " << std::setw(10) << s.min_separation << " m\n";
   if (s.min_obstacle_clearance < 1e8) o << " min obstacle clearance  " << std::setw(10) << s.min_obstacle_clearance << " m\n";
-  o << " settle time (0.10 m)    " << std::setw(10) << s.settle.settle_time(0) << " s\n";
-  o << " settle time (0.05 m)    " << std::setw(10) << s.settle.settle_time(1) << " s\n";
+  for (std::size_t i = 0; i < s.settle.thresholds.size(); ++i) {
+    const double t = s.settle.settle_time(i);
+    o << " settle time (" << std::setprecision(2) << s.settle.thresholds[i] << " m)    " << std::setprecision(4);
+    if (std::isnan(t)) o << std::setw(10) << "never" << "\n";
+    else o << std::setw(10) << t << " s\n";
+  }
   o << " settled (tol + hold)    " << std::setw(10) << (s.settled ? "yes" : "no");
   if (s.settled) o << "  at " << s.settled_at << " s";
   if (s.times_settled > 1) o << "  (first at " << s.first_settled_at << " s, settled " << s.times_settled << " times)";
@@ -266,7 +274,7 @@ std::string summary_table(const RunSummary& s) {
   o << "\n collisions              " << std::setw(10) << s.collisions << "\n";
   if (s.out_of_bounds_events > 0) o << " out of bounds           " << std::setw(10) << s.out_of_bounds_events << "\n";
   if (s.real_time_factor >= 0)
-    o << " real-time factor        " << std::setw(10) << s.real_time_factor << "  (slowest 1 s: "
+    o << " real-time factor        " << std::setw(10) << s.real_time_factor << "  (while recorded; slowest 1 s: "
       << s.real_time_factor_min_1s << ", late ticks " << s.late_ticks << ")\n";
   o << " state samples / missed  " << std::setw(10) << s.state_samples << " / " << s.state_ticks_missed << "\n";
   o << "---------------------------------------------------------------\n";

@@ -35,11 +35,12 @@ struct RunSummary : RunStatistics {
   std::uint64_t late_start_ticks = 0;      // lockstep: ticks before the first one received (a late recorder)
   bool complete = false;                   // states received, no gap after the first
   std::uint64_t status_samples = 0;
-  // Pace, from the simulator's states (SwarmState.real_time_factor etc.).
+  // Pace over the recorded span only, from the simulator's states
+  // (SwarmState.real_time_factor etc.); summary.json's recorded_* keys.
   double real_time_factor = -1;            // sim s per wall s between the first and last state (wall stamps)
-  double real_time_factor_min_1s = -1;     // the slowest 1 s window the simulator reported
-  std::uint64_t late_ticks = 0;            // realtime: ticks that started late (the schedule slipped)
-  std::uint64_t slow_windows = 0;          // realtime: 1 s windows below 0.95 x the requested factor
+  double real_time_factor_min_1s = -1;     // the slowest 1 s window the simulator reported in them
+  std::uint64_t late_ticks = 0;            // realtime: ticks that started late (the schedule slipped), up to end_time
+  std::uint64_t slow_windows = 0;          // realtime: 1 s windows below 0.95 x the requested factor, up to end_time
   std::uint64_t collisions = 0;
   std::uint64_t failsafe_events = 0;
   std::uint64_t out_of_bounds_events = 0;  // a vehicle left the world limits (one per excursion)

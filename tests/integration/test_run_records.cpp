@@ -151,11 +151,12 @@ TEST(RunRecords, RealtimeSimulatorThatStallsSlipsInsteadOfBursting) {
   const auto s = read_json(dir + "/run/summary.json");
   EXPECT_EQ(s["failsafe_events"].get<int>(), 0) << read_text(dir + "/run/events.csv");
   EXPECT_EQ(s["collisions"].get<int>(), 0);
-  EXPECT_GE(s["late_ticks"].get<int>(), 1);
-  EXPECT_LE(s["late_ticks"].get<int>(), stats["late_ticks"].get<int>());
-  EXPECT_GE(s["slow_windows"].get<int>(), 1);
-  EXPECT_LT(s["real_time_factor_min_1s"].get<double>(), 0.95);
-  EXPECT_LT(s["real_time_factor"].get<double>(), 1.0);
+  EXPECT_GE(s["recorded_late_ticks"].get<int>(), 1);
+  EXPECT_LE(s["recorded_late_ticks"].get<int>(), stats["late_ticks"].get<int>())
+      << "the recorded span is part of the simulator's run";
+  EXPECT_GE(s["recorded_slow_windows"].get<int>(), 1);
+  EXPECT_LT(s["recorded_real_time_factor_min_1s"].get<double>(), 0.95);
+  EXPECT_LT(s["recorded_real_time_factor"].get<double>(), 1.0);
 }
 
 // Fast DDS shared-memory files in /dev/shm that the given processes map.

@@ -79,6 +79,39 @@ TEST(RunSummaryJson, FirstAndLatestSettleTimesAreSeparate) {
   EXPECT_FALSE(j["settled"].get<bool>()) << "not settled at the end";
   EXPECT_EQ(j["settled_at_s"].get<double>(), 4.0) << "the latest settle stays recorded";
   EXPECT_EQ(j["first_settled_at_s"].get<double>(), 1.0);
+  EXPECT_TRUE(j["settle_time_0.05_s"].is_null()) << "above 0.05 m at the last state: never settled within it";
+}
+
+// A run that never settles: its settle times are null, not its end time.
+TEST(RunSummaryJson, UnsettledRunHasNullSettleTimes) {
+  RunSummary s;
+  static_cast<RunStatistics&>(s) = RunStatistics(0.05, 3.0);
+  FormationMetrics far;
+  far.max_error = 0.4;
+  for (double t = 0.0; t <= 12.0 + 1e-9; t += 0.5) s.update(t, far);
+  s.end_time = 12.0;
+  const auto j = nlohmann::json::parse(summary_json(s));
+  EXPECT_TRUE(j["settle_time_0.1_s"].is_null()) << j["settle_time_0.1_s"];
+  EXPECT_TRUE(j["settle_time_0.05_s"].is_null()) << j["settle_time_0.05_s"];
+  EXPECT_FALSE(j["settled"].get<bool>());
+  EXPECT_NE(summary_table(s).find("settle time (0.10 m)         never"), std::string::npos) << summary_table(s);
+}
+
+// The pace keys say they cover the recorded span (sim_stats.json's cover the
+// simulator's whole run, docs/run_directory.md).
+TEST(RunSummaryJson, PaceKeysNameTheRecordedSpan) {
+  RunSummary s;
+  s.real_time_factor = 0.9;
+  s.real_time_factor_min_1s = 0.5;
+  s.late_ticks = 3;
+  s.slow_windows = 1;
+  const auto j = nlohmann::json::parse(summary_json(s));
+  EXPECT_EQ(j["recorded_real_time_factor"].get<double>(), 0.9);
+  EXPECT_EQ(j["recorded_real_time_factor_min_1s"].get<double>(), 0.5);
+  EXPECT_EQ(j["recorded_late_ticks"].get<int>(), 3);
+  EXPECT_EQ(j["recorded_slow_windows"].get<int>(), 1);
+  for (const char* key : {"real_time_factor", "real_time_factor_min_1s", "late_ticks", "slow_windows"})
+    EXPECT_FALSE(j.contains(key)) << key << ": sim_stats.json's name for the whole run";
 }
 
 }  // namespace
