@@ -32,6 +32,10 @@ usage: deploy/make_pki.sh SCENARIO.yaml DIR [options]
   --days N               validity of new certificates and of the permissions (default 3650)
   --probes N             also probe_1 .. probe_N, allowed on topics probe/* only
                          (bench/discovery_probe, for bench/security_cost.sh)
+  --owner UID[:GID]      give every participant folder (not ca/) to this user, folder mode
+                         700, key.pem 600: the user the process runs as must read its key.
+                         The container image's user is 10001 (deploy/container/Dockerfile);
+                         GID defaults to UID. Needs root (or CAP_CHOWN) unless UID is yours
   -h, --help             this text
 
 Then: every executable takes --security DIR/<name> (or SWARM_SECURITY=DIR/<name>),
@@ -44,13 +48,14 @@ TXT
 case "$1" in -h|--help) usage; exit 0;; esac
 [ $# -ge 2 ] || { usage >&2; exit 2; }
 SCENARIO="$1"; DIR="$2"; shift 2
-LEVEL=encrypt; DOMAINS="0-232"; DAYS=3650; PROBES=0
+LEVEL=encrypt; DOMAINS="0-232"; DAYS=3650; PROBES=0; OWNER=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --level) need_value "$@"; LEVEL="$2"; shift 2;;
     --domains) need_value "$@"; DOMAINS="$2"; shift 2;;
     --days) need_value "$@"; DAYS="$2"; shift 2;;
     --probes) need_value "$@"; PROBES="$2"; shift 2;;
+    --owner) need_value "$@"; OWNER="$2"; shift 2;;
     -h|--help) usage; exit 0;;
     *) die "unknown option '$1' (see --help)";;
   esac
@@ -66,6 +71,12 @@ case "$LEVEL" in encrypt) KIND=ENCRYPT; DATA_KIND=ENCRYPT;; sign) KIND=SIGN; DAT
 DMIN="${BASH_REMATCH[1]}"; DMAX="${BASH_REMATCH[2]}"
 [[ "$DAYS" =~ ^[1-9][0-9]*$ ]] || die "--days must be a whole number >= 1 (got '$DAYS')"
 [[ "$PROBES" =~ ^[0-9]+$ ]] || die "--probes must be a whole number (got '$PROBES')"
+if [ -n "$OWNER" ]; then
+  [[ "$OWNER" =~ ^([0-9]+)(:([0-9]+))?$ ]] || die "--owner must be UID or UID:GID, numbers (got '$OWNER')"
+  OWNER_UID="${BASH_REMATCH[1]}"; OWNER_GID="${BASH_REMATCH[3]:-${BASH_REMATCH[1]}}"
+  [ "$(id -u)" -eq 0 ] || [ "$OWNER_UID" -eq "$(id -u)" ] ||
+    die "--owner $OWNER: giving files to another user needs root (sudo deploy/make_pki.sh ... --owner $OWNER)"
+fi
 [ -f "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
 command -v openssl >/dev/null || die "openssl not found (apt-get install openssl)"
 require_exes sim_world/sim_world
@@ -244,4 +255,15 @@ for ((i = 1; i <= PROBES; i++)); do
   { rule publish "" "probe/*"; rule subscribe "" "probe/*"; } | write_permissions "probe_$i"
 done
 rm -f "$CA/identity_ca.srl"
+# The folders to their processes' user: each holds one participant's key
+# (mode 600), which that user alone must read. ca/ stays the caller's.
+if [ -n "$OWNER" ]; then
+  for d in "$DIR"/*/; do
+    d="${d%/}"
+    if [ "$d" = "$CA" ] || [ ! -f "$d/key.pem" ]; then continue; fi
+    chown -R "$OWNER_UID:$OWNER_GID" "$d" || die "cannot give $d to $OWNER_UID:$OWNER_GID"
+    chmod 700 "$d"; chmod 600 "$d/key.pem"
+  done
+  echo "make_pki: every participant folder now belongs to $OWNER_UID:$OWNER_GID (folders 700, key.pem 600)"
+fi
 echo "make_pki: $DIR ready ($LEVEL; sim_world ground_station observer ${IDS[*]/#/agent_}); hand each process its own folder only"

@@ -31,3 +31,7 @@ target_include_directories(test_dashboard_security PRIVATE ${PROJECT_SOURCE_DIR}
 target_compile_definitions(test_dashboard_security PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BUILD_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(test_dashboard_security sim_world agent ground_station)
 gtest_discover_tests(test_dashboard_security PROPERTIES LABELS security TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+# make_pki.sh --owner: the credentials of the container user (uid 10001),
+# read as that user (DDS domain 191). Needs root; skipped (77) otherwise.
+add_test(NAME security_pki_owner COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_pki_owner.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(security_pki_owner PROPERTIES LABELS security SKIP_RETURN_CODE 77 TIMEOUT 120)
