@@ -12,7 +12,7 @@ target_link_libraries(dashboard_model PUBLIC swarm::formation_metrics swarm::age
 
 add_library(ground_station_node STATIC ground_station_node.cpp mission_client.cpp)
 target_include_directories(ground_station_node PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ground_station_node PUBLIC swarm::dds run_recorder PRIVATE swarm::warnings)
+target_link_libraries(ground_station_node PUBLIC swarm::dds run_recorder PRIVATE swarm::progress swarm::warnings)
 
 # The dashboard's page (web/), embedded into the executable as a generated header.
 set(SWARM_WEB_FILES index.html dashboard.js dashboard.css)

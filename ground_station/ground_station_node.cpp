@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/translators.hpp"
+#include "process/progress.hpp"
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
@@ -89,7 +90,8 @@ struct GroundStationNode::Recording {
   Recording(const RecordOptions& o, const std::string& dir, const Scenario& scenario, const Mission& m)
       : options(o),
         recorder(dir, scenario.vehicle_ids(), m.formation.edges.empty() ? scenario.formation : m.formation),
-        mission(m) {
+        mission(m),
+        progress(o.duration_s) {
     static_cast<RunStatistics&>(summary) = RunStatistics(scenario.run.settle_tolerance, scenario.run.settle_hold_s);
   }
   const RecordOptions& options;
@@ -102,6 +104,7 @@ struct GroundStationNode::Recording {
   std::int64_t first_wall_ns = 0;
   std::uint32_t epoch = 0;
   double next_live = 0;
+  ProgressMeter progress;                                      // the live line's total, speed and time left
   double next_slow_note = 0;                                   // sim s: next live line about a slow simulator
   double last_time = 0;                                        // sim s of the latest state
   Clock::time_point last_state_wall = Clock::now();            // idle timeout counts from here
@@ -234,8 +237,9 @@ void GroundStationNode::handle_states(Recording& run) {
     summary.final_positions.assign(positions.begin(), positions.end());
     if (!opt.quiet && s.sim_time() + 1e-9 >= run.next_live) {
       run.next_live = s.sim_time() + opt.live_interval_s;
-      std::cout << fmt::format("t={:7.2f} s  max pair error {:7.4f} m  rms {:7.4f} m  goal error {:7.4f} m  min sep {:6.3f} m",
-                               s.sim_time(), m.max_error, m.rms_error, m.goal_error, m.min_separation)
+      std::cout << fmt::format("{}  max pair error {:7.4f} m  rms {:7.4f} m  goal error {:7.4f} m  min sep {:6.3f} m",
+                               run.progress.line(s.sim_time()), m.max_error, m.rms_error, m.goal_error,
+                               m.min_separation)
                 << std::endl;
     }
     if (opt.until_settled && settled && scenario_.timeline_done_at(s.sim_time())) {

@@ -14,3 +14,10 @@ add_library(swarm_pacing STATIC pacing.cpp)
 add_library(swarm::pacing ALIAS swarm_pacing)
 target_include_directories(swarm_pacing PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_pacing PRIVATE swarm::warnings)
+
+# The progress part of the live lines (sim_world's and the recorder's).
+add_library(swarm_progress STATIC progress.cpp)
+add_library(swarm::progress ALIAS swarm_progress)
+target_include_directories(swarm_progress PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_progress PRIVATE swarm::warnings)
+

@@ -655,8 +655,8 @@ void SimWorldNode::log_progress() {
     active += v.mode == VehicleMode::kActive;
     failsafe += v.mode == VehicleMode::kFailsafe;
   }
-  spdlog::info("t={:7.2f} s tick {} vehicles active {} failsafe {} states {} retransmits {} state readers {}",
-               world_.time, world_.tick, active, failsafe, states_published_, retransmissions_,
+  spdlog::info("{}  tick {} vehicles active {} failsafe {} states {} retransmits {} state readers {}",
+               progress_.line(world_.time), world_.tick, active, failsafe, states_published_, retransmissions_,
                state_readers());
 }
 

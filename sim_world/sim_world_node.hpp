@@ -22,6 +22,7 @@
 #include "core/world.hpp"
 #include "dds/mission_channel.hpp"
 #include "dds/participant.hpp"
+#include "process/progress.hpp"
 #include "swarm_msgs/swarmPubSubTypes.h"
 
 namespace swarm {
@@ -199,6 +200,7 @@ class SimWorldNode {
   Clock::time_point last_slow_warning_{};
   std::uint64_t collisions_ = 0;
   double next_progress_ = 0.0;
+  ProgressMeter progress_{options_.duration_s};  // the progress line's total, speed and wall time left
   std::atomic<std::uint64_t> current_tick_{0};  // world_.tick, for the listener threads
 };
 
