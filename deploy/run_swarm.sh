@@ -207,24 +207,28 @@ else
   [ -n "$COMMAND_FAULTS" ] && AGENT_FAULTS=(--faults "$COMMAND_FAULTS")
 fi
 SIM_TRANSPORT=("${COMMON[@]}" "${SEC_SIM[@]}")
+# Every process's command line, shell-quoted, one a line, in commands.txt
+# (docs/run_directory.md); run as `launched CMD... > LOG &`, it becomes CMD.
+: > "$RUN_DIR/commands.txt"
+launched() { local line; line="$(printf '%q ' "$@")"; printf '%s\n' "${line% }" >> "$RUN_DIR/commands.txt"; exec "$@"; }
 
 echo "run_swarm: '$NAME', ${#IDS[@]} vehicles in $NPROCS agent process(es)${AUTO_NOTE:+ ($AUTO_NOTE)}, $CLOCK clock, domain $DOMAIN, $TRANSPORT${SECURITY:+, secured by $SECURITY}, status every $STATUS_EVERY cycle(s); logs in $RUN_DIR"
-"$BUILD/sim_world/sim_world" "$SCENARIO" --clock "$CLOCK" "${SIM_TRANSPORT[@]}" "${SIM_FAULTS[@]}" "${RT[@]}" \
+launched "$BUILD/sim_world/sim_world" "$SCENARIO" --clock "$CLOCK" "${SIM_TRANSPORT[@]}" "${SIM_FAULTS[@]}" "${RT[@]}" \
   --min-state-readers $((NPROCS + 1)) "${DUR_ARGS[@]}" --stats "$RUN_DIR/sim_stats.json" > "$RUN_DIR/sim_world.log" 2>&1 &
 PIDS+=($!); NAMES+=(sim_world); LOGS+=("$RUN_DIR/sim_world.log")
 for g in "${GROUPS_[@]}"; do
   GROUP_FAULTS=("${AGENT_FAULTS[@]}")
   [ -n "$WIRE_FAULT_IDS" ] && [[ "$WIRE_FAULT_IDS" != *",$g,"* ]] && GROUP_FAULTS=()
   mapfile -t SEC_AGENT < <(sec_agent "$g")
-  "$BUILD/agents/agent" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
+  launched "$BUILD/agents/agent" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
   PIDS+=($!); NAMES+=("agent $g"); LOGS+=("$RUN_DIR/agent_${g//,/_}.log")
 done
-"$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" record "$SCENARIO" --run-dir "$RUN_DIR" "${DUR_ARGS[@]}" $UNTIL $QUIET \
+launched "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" record "$SCENARIO" --run-dir "$RUN_DIR" "${DUR_ARGS[@]}" $UNTIL $QUIET \
   --idle-timeout 30 > "$RUN_DIR/ground_station.out" 2> "$RUN_DIR/ground_station.log" &
 GS_PID=$!
 if [ -n "$DASHBOARD" ]; then
   # The ground station's credentials under --security: the page may steer.
-  "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" serve "$SCENARIO" --port "$DASHBOARD" \
+  launched "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" serve "$SCENARIO" --port "$DASHBOARD" \
     --bind "$DASHBOARD_BIND" > "$RUN_DIR/dashboard.log" 2>&1 &
   PIDS+=($!); NAMES+=(dashboard); LOGS+=("$RUN_DIR/dashboard.log")
   for _ in $(seq 100); do grep -q "dashboard: http://" "$RUN_DIR/dashboard.log" 2>/dev/null && break; sleep 0.1; done

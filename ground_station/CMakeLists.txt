@@ -2,7 +2,7 @@
 add_library(run_recorder STATIC recorder.cpp)
 target_include_directories(run_recorder PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(run_recorder PUBLIC swarm::formation_metrics swarm::agent_cycle swarm::mission
-  PRIVATE nlohmann_json::nlohmann_json swarm::warnings)
+  PRIVATE swarm::provenance nlohmann_json::nlohmann_json swarm::warnings)
 
 # DDS-free dashboard model (state / events / mission JSON, request bodies).
 add_library(dashboard_model STATIC dashboard_model.cpp)

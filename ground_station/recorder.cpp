@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "process/provenance.hpp"
+
 namespace swarm {
 namespace {
 
@@ -181,7 +183,7 @@ void RunRecorder::write_summary(const RunSummary& s, bool final) {
   {
     std::ofstream f(tmp);
     if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << summary_json(s);
+    f << summary_json(s, directory_);
   }
   std::filesystem::rename(tmp, path);  // atomic: a reader never sees half a file
   if (final) {
@@ -190,7 +192,7 @@ void RunRecorder::write_summary(const RunSummary& s, bool final) {
   }
 }
 
-std::string summary_json(const RunSummary& s) {
+std::string summary_json(const RunSummary& s, const std::string& directory) {
   // nlohmann_json escapes every string (a scenario name may hold quotes) and
   // writes doubles so they read back exactly; non-finite values become null.
   using Json = nlohmann::ordered_json;
@@ -198,6 +200,7 @@ std::string summary_json(const RunSummary& s) {
   Json o;
   o["scenario"] = s.scenario;
   o["clock"] = s.clock;
+  o["provenance"] = directory.empty() ? provenance_json() : provenance_json_in(directory);
   o["end_reason"] = s.end_reason;
   o["start_time_s"] = number(s.start_time);
   o["end_time_s"] = number(s.end_time);

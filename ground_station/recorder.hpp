@@ -102,7 +102,9 @@ class RunRecorder {
   double flush_interval_s_;
 };
 
-std::string summary_json(const RunSummary& s);
+// `directory`: the run directory it goes to (its commands.txt joins the
+// provenance, process/provenance.hpp); empty: none.
+std::string summary_json(const RunSummary& s, const std::string& directory = "");
 std::string summary_table(const RunSummary& s);
 
 }  // namespace swarm

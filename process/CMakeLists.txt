@@ -6,7 +6,7 @@ add_library(swarm::process ALIAS swarm_process)
 target_include_directories(swarm_process PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_process
   PUBLIC swarm::dds swarm::scenario spdlog::spdlog CLI11::CLI11
-  PRIVATE swarm::warnings)
+  PRIVATE swarm::provenance swarm::warnings)
 
 # Absolute-deadline sleeps for the realtime loops (sim_world's tick, the
 # agent's deadline loop): POSIX only, so the nodes link it too.
@@ -21,3 +21,47 @@ add_library(swarm::progress ALIAS swarm_progress)
 target_include_directories(swarm_progress PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_progress PRIVATE swarm::warnings)
 
+# Provenance (provenance.hpp): what sim_stats.json and summary.json record
+# about the build. The commit and whether tracked files had uncommitted
+# changes are read here, at configure time ("unknown" outside a git
+# checkout); a new commit or checkout re-runs the configure step.
+set(SWARM_GIT_COMMIT unknown)
+set(SWARM_GIT_DIRTY -1)
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    OUTPUT_VARIABLE git_head RESULT_VARIABLE git_rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(git_rc EQUAL 0)
+    set(SWARM_GIT_COMMIT ${git_head})
+    execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain --untracked-files=no
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE git_status RESULT_VARIABLE git_rc ERROR_QUIET)
+    if(git_rc EQUAL 0)
+      if(git_status STREQUAL "")
+        set(SWARM_GIT_DIRTY 0)
+      else()
+        set(SWARM_GIT_DIRTY 1)
+      endif()
+    endif()
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --symbolic-full-name HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      OUTPUT_VARIABLE git_branch OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    foreach(git_ref HEAD ${git_branch})
+      execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --path-format=absolute --git-path ${git_ref}
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE git_ref_file OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+      if(EXISTS "${git_ref_file}")
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${git_ref_file}")
+      endif()
+    endforeach()
+  endif()
+endif()
+file(STRINGS ${PROJECT_SOURCE_DIR}/idl/swarm.idl contract_line REGEX "^const unsigned long kContractVersion = [0-9]+;")
+string(REGEX REPLACE ".*= ([0-9]+).*" "\\1" SWARM_CONTRACT_VERSION "${contract_line}")
+if(NOT SWARM_CONTRACT_VERSION MATCHES "^[0-9]+$")
+  message(FATAL_ERROR "idl/swarm.idl: no 'const unsigned long kContractVersion = N;' line")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/swarm.idl)
+add_library(swarm_provenance STATIC provenance.cpp)
+add_library(swarm::provenance ALIAS swarm_provenance)
+target_include_directories(swarm_provenance PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE swarm::warnings)
+set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SWARM_GIT_COMMIT=\"${SWARM_GIT_COMMIT}\";SWARM_GIT_DIRTY=${SWARM_GIT_DIRTY};SWARM_CONTRACT_VERSION=${SWARM_CONTRACT_VERSION};SWARM_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")

@@ -12,6 +12,7 @@
 
 #include "core/scenario.hpp"
 #include "dds/security.hpp"
+#include "process/provenance.hpp"
 
 namespace swarm::process {
 namespace {
@@ -25,6 +26,7 @@ std::string quoted(const std::string& what, const std::string& text) {
 }  // namespace
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv) {
+  record_command_line(argc, argv);  // for the run files' provenance
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

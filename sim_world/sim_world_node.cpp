@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -12,6 +13,7 @@
 
 #include "dds/translators.hpp"
 #include "process/pacing.hpp"
+#include "process/provenance.hpp"
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
@@ -720,6 +722,7 @@ void SimWorldNode::write_stats(double wall) const {
   Json o;
   o["scenario"] = scenario_.name;
   o["clock"] = options_.clock == ClockMode::kLockstep ? "lockstep" : "realtime";
+  o["provenance"] = provenance_json_in(std::filesystem::path(options_.stats_path).parent_path().string());
   o["sim_time_s"] = world_.time;
   o["wall_time_s"] = wall;
   o["speed_factor"] = number(wall > 0 ? world_.time / wall : 0);

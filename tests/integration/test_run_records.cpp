@@ -3,12 +3,16 @@
 // lockstep completeness, realtime slip and no shared memory. Domains 160-175.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <thread>
 
 #include "process_harness.hpp"
+#include "swarm_msgs/swarm.h"
 
 namespace swarm::test {
 namespace {
@@ -63,6 +67,42 @@ TEST(RunRecords, ScenarioNameWithQuotesGivesValidJsonFiles) {
   EXPECT_EQ(stats["scenario"].get<std::string>(), name);
   EXPECT_EQ(summary["scenario"].get<std::string>(), name);
   EXPECT_EQ(stats["states_published"].get<int>(), 101);
+}
+
+// Both JSON files say what made them (process/provenance.hpp): the build's
+// commit, contract and build type, the writer's own command line, and, from
+// the launcher's commands.txt in their directory, every process of the run.
+TEST(RunRecords, JsonFilesRecordTheirProvenance) {
+  const std::string dir = scratch_dir("json_provenance");
+  const std::string run = dir + "/run";
+  std::filesystem::create_directories(run);
+  const std::string launcher_line = "build/agents/agent paper_delta.yaml --ids 1";
+  std::ofstream(run + "/commands.txt") << launcher_line << "\n";
+  Swarm swarm(dir, 165, scenario("paper_delta.yaml"));
+  swarm.start_recorder(run, {"--duration", "0.5", "--quiet"});
+  ASSERT_TRUE(wait_for_text(dir + "/ground_station.log", "recording to", 30.0)) << read_text(dir + "/ground_station.log");
+  swarm.start_sim({"--clock", "lockstep", "--start-timeout", "3", "--min-state-readers", "1", "--duration", "1",
+                   "--stats", run + "/sim_stats.json"});
+  ASSERT_EQ(swarm.sim->wait(60.0), 0) << read_text(dir + "/sim_world.log");
+  ASSERT_EQ(swarm.recorder->wait(30.0), 0) << read_text(dir + "/ground_station.log");
+  const auto stats = read_json(run + "/sim_stats.json")["provenance"];
+  const auto summary = read_json(run + "/summary.json")["provenance"];
+  for (const auto* p : {&stats, &summary}) {
+    EXPECT_EQ((*p)["contract_version"].get<unsigned>(), msg::kContractVersion) << "fastddsgen's constant of idl/swarm.idl";
+    EXPECT_EQ((*p)["commit"].get<std::string>().size() == 40 || (*p)["commit"] == "unknown", true) << (*p)["commit"];
+    EXPECT_FALSE((*p)["build_type"].get<std::string>().empty());
+    ASSERT_EQ((*p)["run_command_lines"].size(), 1u) << p->dump();
+    EXPECT_EQ((*p)["run_command_lines"][0].get<std::string>(), launcher_line);
+  }
+  EXPECT_EQ(stats["commit"], summary["commit"]) << "one build";
+  const auto args = [](const nlohmann::json& p) { return p["command_line"].get<std::vector<std::string>>(); };
+  const auto sim_args = args(stats), recorder_args = args(summary);
+  ASSERT_GE(sim_args.size(), 2u);
+  EXPECT_NE(sim_args[0].find("sim_world"), std::string::npos);
+  EXPECT_EQ(std::count(sim_args.begin(), sim_args.end(), run + "/sim_stats.json"), 1) << "every argument, as given";
+  ASSERT_GE(recorder_args.size(), 2u);
+  EXPECT_NE(recorder_args[0].find("ground_station"), std::string::npos);
+  EXPECT_EQ(std::count(recorder_args.begin(), recorder_args.end(), "record"), 1);
 }
 
 // A lockstep paper_delta whose recorder is stopped (SIGSTOP) for `stop_s` of

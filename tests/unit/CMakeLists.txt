@@ -57,3 +57,4 @@ set_tests_properties(sanitizer_triage_fast_dds_only_passes PROPERTIES LABELS uni
   PASS_REGULAR_EXPRESSION "triage: 0 report\\(s\\) in our code, 2 in third-party")
 swarm_unit_test(test_dashboard_model SOURCES test_dashboard_model.cpp DEPS dashboard_model nlohmann_json::nlohmann_json)
 swarm_unit_test(test_progress SOURCES test_progress.cpp DEPS swarm::progress)
+swarm_unit_test(test_provenance SOURCES test_provenance.cpp DEPS swarm::provenance)

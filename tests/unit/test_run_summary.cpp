@@ -112,6 +112,7 @@ TEST(RunSummaryJson, PaceKeysNameTheRecordedSpan) {
   EXPECT_EQ(j["recorded_slow_windows"].get<int>(), 1);
   for (const char* key : {"real_time_factor", "real_time_factor_min_1s", "late_ticks", "slow_windows"})
     EXPECT_FALSE(j.contains(key)) << key << ": sim_stats.json's name for the whole run";
+  EXPECT_TRUE(j["provenance"]["commit"].is_string()) << "process/provenance.hpp";
 }
 
 }  // namespace
