@@ -13,8 +13,9 @@ usage() {
 usage: deploy/compose_for.sh SCENARIO.yaml [--agents-per-process N] [--duration S] [--security DIR] > compose.yaml
 
 --security DIR: DDS Security (docs/security.md) with the credentials of
-deploy/make_pki.sh SCENARIO DIR; each container mounts only its own folder
-DIR/<name> (read-only, at /run/quadswarm/security). Needs --agents-per-process 1.
+deploy/make_pki.sh SCENARIO DIR --owner 10001 (the image's user must read each
+key.pem); each container mounts only its own folder DIR/<name> (read-only, at
+/run/quadswarm/security). Needs --agents-per-process 1.
 
 The file reads these variables when it is run (defaults in brackets):
   QUADSWARM_IMAGE [quadswarm:latest]  SWARM_DOMAIN [0]  SWARM_CLOCK [lockstep]
@@ -46,6 +47,10 @@ if [ -n "$SECURITY" ]; then
   for name in sim_world ground_station "${IDS[@]/#/agent_}"; do
     [ -f "$SECURITY/$name/permissions.p7s" ] || { echo "compose_for: --security: $SECURITY/$name missing (run deploy/make_pki.sh $SCENARIO $SECURITY)" >&2; exit 2; }
   done
+  # The containers run as uid 10001 (the ground station as SWARM_UID): a key
+  # of another user (mode 600) stops them with "key.pem cannot be read".
+  owner="$(stat -c %u "$SECURITY/sim_world/key.pem")"
+  [ "$owner" = 10001 ] || echo "compose_for: warning: $SECURITY/sim_world/key.pem belongs to uid $owner, the image runs as 10001: sudo deploy/make_pki.sh $SCENARIO $SECURITY --owner 10001" >&2
 fi
 # A service's credentials: its folder mounted alone, and the flag pointing at it.
 sec_mount() { [ -n "$SECURITY" ] && printf '\n    volumes: ["%s:/run/quadswarm/security:ro"]' "$SECURITY/$1"; return 0; }

@@ -46,6 +46,12 @@ fly "$TMP/pki/sim_world"; rc=$?
 check "as uid $USER_ID sim_world passes the credentials check and flies (exit 0)" '[ $rc -eq 0 ]'
 [ $rc -eq 0 ] || cat "$TMP/fly.log"
 
+# compose_for.sh warns about credentials the image's user cannot read.
+"$SRC/deploy/compose_for.sh" "$SCENARIO" --security "$TMP/plain" > /dev/null 2> "$TMP/compose_plain.err"
+check "compose_for.sh warns about keys not owned by uid $USER_ID" 'grep -q -- "--owner $USER_ID" "$TMP/compose_plain.err"'
+"$SRC/deploy/compose_for.sh" "$SCENARIO" --security "$TMP/pki" > /dev/null 2> "$TMP/compose_owned.err"
+check "compose_for.sh is quiet about keys given to uid $USER_ID" '[ ! -s "$TMP/compose_owned.err" ]'
+
 # A bad value is one line and exit 2.
 SWARM_BUILD_DIR="$BUILD" "$SRC/deploy/make_pki.sh" "$SCENARIO" "$TMP/bad" --owner swarm > "$TMP/bad.log" 2>&1; rc=$?
 check "--owner swarm (not a number): exit 2, one line" '[ $rc -eq 2 ] && [ "$(wc -l < "$TMP/bad.log")" -eq 1 ]'
