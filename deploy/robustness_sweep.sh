@@ -250,7 +250,8 @@ if clock == "in-process":
 with open(os.path.join(out, "sweep.md"), "w") as m:
     m.write(f"# Robustness sweep: {name}, {clock} clock, {duration} s per run, seeds {','.join(seeds)}\n\n")
     m.write(f"Spec `delay=D,drop=P{(',' + extra) if extra else ''},seed=N` on the states and on every agent's commands, "
-            f"{layer}. Mean and worst over the seeds. settle time: last time the max pair error exceeded 0.05 m. "
+            f"{layer}. Mean and worst over the seeds. settle time: last time the max pair error exceeded 0.05 m, over the runs that ended within it "
+            "(summary.json's settle_time_0.05_s is null for the others). "
             "FAILED: a run with a collision, or not settled by the end.\n\n")
     m.write("| delay (ms) | drop | failed runs | settle time mean / worst (s) | final max error mean / worst (m) | goal error mean (m) | min separation mean / worst (m) | collisions | failsafe events | sense-to-actuate p50 (ms) | status |\n")
     m.write("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---|\n")
