@@ -44,4 +44,4 @@ NPM_DIR="${SWARM_NPM_DIR:-${HOME:-/root}/.cache/quadswarm/npm}"
 [ -f "$NPM_DIR/node_modules/@mcap/core/package.json" ] || "$ROOT/deploy/setup_mcap.sh"
 [ -f "$NPM_DIR/node_modules/@mcap/core/package.json" ] ||
   fail "the npm package @mcap/core is not installed in $NPM_DIR (deploy/setup_mcap.sh)"
-NODE_PATH="$NPM_DIR/node_modules" exec node "$ROOT/deploy/mcap/export_mcap.cjs" "$RUN" "$OUT_FILE" "$ROOT/ros2/swarm_msgs/msg"
+NODE_PATH="$NPM_DIR/node_modules" exec node "$ROOT/deploy/mcap/export_mcap.cjs" "$RUN" "$OUT_FILE" "$ROOT/ros2/swarm_msgs/msg" "$ROOT/idl/swarm.idl"

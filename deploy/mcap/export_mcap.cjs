@@ -3,7 +3,7 @@
 // cdr) that ROS 2 tools and Foxglove read natively, plus a JSON channel of the
 // formation errors and the run's summary.json and scenario.yaml as
 // attachments. Log and publish times are simulated time (ns).
-//   node export_mcap.cjs RUN_DIR OUT.mcap MSG_DIR
+//   node export_mcap.cjs RUN_DIR OUT.mcap MSG_DIR IDL
 // Needs @mcap/core on NODE_PATH (deploy/setup_mcap.sh).
 "use strict";
 const fs = require("fs");
@@ -11,17 +11,23 @@ const path = require("path");
 const { McapWriter } = require("@mcap/core");
 const { Package } = require("./ros2msg_cdr.cjs");
 
-// Topics as ROS 2 names them (idl/swarm.idl's names with a leading /).
-const TOPICS = {
-  state: "/swarm/state",
-  command: "/swarm/command",
-  status: "/swarm/agent_status",
-  event: "/swarm/world_event",
-  goal: "/swarm/mission/goal",
-  obstacles: "/swarm/mission/obstacles",
-  formation: "/swarm/mission/formation",
-  errors: "/swarm/formation_errors",
-};
+// Topics as ROS 2 names them: idl/swarm.idl's names with a leading /
+// (`const string kTopicGoal = "swarm/mission/goal";`).
+function idlTopics(idlFile) {
+  const text = fs.readFileSync(idlFile, "utf8");
+  const topic = (name) => {
+    const m = text.match(new RegExp(`^const string ${name} = "([^"]+)";`, "m"));
+    if (!m) throw new Error(`${idlFile}: no ${name}`);
+    return `/${m[1]}`;
+  };
+  return {
+    state: topic("kTopicSwarmState"), command: topic("kTopicCommand"), status: topic("kTopicAgentStatus"),
+    event: topic("kTopicWorldEvent"), goal: topic("kTopicGoal"), obstacles: topic("kTopicObstacles"),
+    formation: topic("kTopicFormation"),
+    errors: "/swarm/formation_errors",  // errors.csv: the recorder's, no DDS topic
+  };
+}
+const TOPICS = idlTopics(process.argv[5] || path.join(__dirname, "../../idl/swarm.idl"));
 const MODES = { waiting: 0, active: 1, failsafe: 2 };  // VehicleState.msg
 const EVENTS = {  // WorldEvent.msg, the kind column of events.csv
   collision_vehicles: 0, collision_obstacle: 1, failsafe_enter: 2, failsafe_exit: 3,
@@ -136,7 +142,7 @@ const SCHEMAS = {
 
 async function main() {
   const [runDir, outFile, msgDir] = process.argv.slice(2);
-  if (!runDir || !outFile || !msgDir) throw new Error("usage: export_mcap.cjs RUN_DIR OUT.mcap MSG_DIR");
+  if (!runDir || !outFile || !msgDir) throw new Error("usage: export_mcap.cjs RUN_DIR OUT.mcap MSG_DIR IDL");
   let summary = {};
   const summaryFile = ["summary.json", "summary.partial.json"].map((f) => path.join(runDir, f)).find((f) => fs.existsSync(f));
   if (summaryFile) summary = JSON.parse(fs.readFileSync(summaryFile, "utf8"));
