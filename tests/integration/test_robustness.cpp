@@ -201,7 +201,9 @@ TEST(Robustness, RealtimeWith50msDelayAnd20PercentLossConvergesWithoutCollision)
   }
   std::printf("[ measured ] settled at t=%.2f s (settle time 0.05 m: %.2f s), final max pair error %.4f m, goal error "
               "%.4f m, min separation %.3f m, failsafe events %d; latency p50 %.1f ms p99 %.1f ms; states recorded %d\n",
-              s["settled_at_s"].get<double>(), s["settle_time_0.05_s"].get<double>(), s["max_pair_error_m"].get<double>(),
+              s["settled_at_s"].get<double>(),
+              s["settle_time_0.05_s"].is_null() ? std::nan("") : s["settle_time_0.05_s"].get<double>(),  // null: never within
+              s["max_pair_error_m"].get<double>(),
               s["goal_error_m"].get<double>(), s["min_pair_separation_m"].get<double>(), s["failsafe_events"].get<int>(),
               stats["latency_ms"]["p50"].get<double>(), stats["latency_ms"]["p99"].get<double>(),
               s["state_samples"].get<int>());
