@@ -2,7 +2,7 @@
 add_library(run_recorder STATIC recorder.cpp)
 target_include_directories(run_recorder PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(run_recorder PUBLIC swarm::formation_metrics swarm::agent_cycle swarm::mission
-  PRIVATE nlohmann_json::nlohmann_json swarm::warnings)
+  PRIVATE swarm::provenance nlohmann_json::nlohmann_json swarm::warnings)
 
 # DDS-free dashboard model (state / events / mission JSON, request bodies).
 add_library(dashboard_model STATIC dashboard_model.cpp)
@@ -12,7 +12,7 @@ target_link_libraries(dashboard_model PUBLIC swarm::formation_metrics swarm::age
 
 add_library(ground_station_node STATIC ground_station_node.cpp mission_client.cpp)
 target_include_directories(ground_station_node PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ground_station_node PUBLIC swarm::dds run_recorder PRIVATE swarm::warnings)
+target_link_libraries(ground_station_node PUBLIC swarm::dds run_recorder PRIVATE swarm::progress swarm::warnings)
 
 # The dashboard's page (web/), embedded into the executable as a generated header.
 set(SWARM_WEB_FILES index.html dashboard.js dashboard.css)

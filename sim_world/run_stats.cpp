@@ -41,6 +41,7 @@ std::string stats_json(const SimRunStats& s) {
   Json o;
   o["scenario"] = s.scenario;
   o["clock"] = s.clock;
+  if (!s.provenance.is_null()) o["provenance"] = s.provenance;
   o["sim_time_s"] = s.sim_time_s;
   o["wall_time_s"] = s.wall_time_s;
   o["states_published"] = s.states_published;

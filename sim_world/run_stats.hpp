@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/formation.hpp"
 #include "core/link_faults.hpp"
 #include "sim_world/command_inbox.hpp"
@@ -24,6 +26,7 @@ struct SimRunStats {
 
   std::string scenario;
   std::string clock;          // "realtime" or "lockstep"
+  nlohmann::ordered_json provenance;  // what made the run (process/provenance.hpp); null: left out
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::uint64_t states_published = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <thread>
 
@@ -10,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/translators.hpp"
+#include "process/provenance.hpp"
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
@@ -347,8 +349,8 @@ void SimWorldNode::log_progress() {
     active += v.mode == VehicleMode::kActive;
     failsafe += v.mode == VehicleMode::kFailsafe;
   }
-  spdlog::info("t={:7.2f} s tick {} vehicles active {} failsafe {} states {} retransmits {} state readers {}",
-               world_.time, world_.tick, active, failsafe, stats_.states_published, stats_.retransmissions,
+  spdlog::info("{}  tick {} vehicles active {} failsafe {} states {} retransmits {} state readers {}",
+               progress_.line(world_.time), world_.tick, active, failsafe, stats_.states_published, stats_.retransmissions,
                state_readers());
 }
 
@@ -406,6 +408,8 @@ void SimWorldNode::report_end(double wall) {
   s.clock = options_.clock == ClockMode::kLockstep ? "lockstep" : "realtime";
   s.sim_time_s = world_.time;
   s.wall_time_s = wall;
+  if (!options_.stats_path.empty())
+    s.provenance = provenance_json_in(std::filesystem::path(options_.stats_path).parent_path().string());
   s.count_pacing(pacer_);
   if (faults_)
     s.simulated_faults = SimRunStats::SimulatedFaults{options_.state_faults.to_string(),

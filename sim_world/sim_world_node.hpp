@@ -26,6 +26,7 @@
 #include "core/world.hpp"
 #include "dds/mission_channel.hpp"
 #include "dds/participant.hpp"
+#include "process/progress.hpp"
 #include "sim_world/command_inbox.hpp"
 #include "sim_world/lockstep_barrier.hpp"
 #include "sim_world/mission_mirror.hpp"
@@ -151,6 +152,7 @@ class SimWorldNode {
   const std::atomic<bool>* stop_ = nullptr;  // lockstep: run()'s stop flag, for the listeners' steps
   std::uint64_t end_tick_ = 0;            // lockstep: the last tick published (mutex_)
   double next_progress_ = 0.0;
+  ProgressMeter progress_{options_.duration_s};  // the progress line's total, speed and wall time left
   std::atomic<std::uint64_t> current_tick_{0};  // world_.tick, for the listener threads
 };
 

@@ -67,3 +67,5 @@ add_test(NAME docs_links_finds_broken_references COMMAND ${Python3_EXECUTABLE} $
 set_tests_properties(docs_links PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION ", 0 problem\\(s\\)")
 set_tests_properties(docs_links_finds_broken_references PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "check_links: [0-9]+ links and paths in 2 pages, 4 problem\\(s\\)")
+swarm_unit_test(test_progress SOURCES test_progress.cpp DEPS swarm::progress)
+swarm_unit_test(test_provenance SOURCES test_provenance.cpp DEPS swarm::provenance)
