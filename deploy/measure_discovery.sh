@@ -29,7 +29,7 @@ done
 PROBE="$BUILD/bench/discovery_probe"
 [ -x "$PROBE" ] || { echo "measure_discovery: $PROBE not found (cmake --build build --target discovery_probe)" >&2; exit 2; }
 DS=$(command -v fast-discovery-server) || { echo "measure_discovery: fast-discovery-server not found (apt-get install fastdds-tools)" >&2; exit 2; }
-. "$ROOT/tests/deploy/netns_lib.sh"
+. "$ROOT/deploy/netns_lib.sh"
 netns_require
 WORK=$(mktemp -d)
 echo "mode,participants,run,discovery_wall_ms,slowest_probe_ms,median_probe_ms,packets,bytes,idle_packets_per_s,idle_bytes_per_s,load_average" > "$WORK/results.csv"

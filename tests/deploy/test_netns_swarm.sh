@@ -14,7 +14,7 @@
 #                     hosts: all twelve find each other (Fast DDS' default reaches 4 per peer host)
 set -uo pipefail
 BUILD="$1"; SRC="$2"; DOMAIN="$3"; CASE="$4"
-. "$SRC/tests/deploy/netns_lib.sh"
+. "$SRC/deploy/netns_lib.sh"
 netns_test_start deploy 15
 settled() { grep -q '"settled": true' "$OUT/run/summary.json" 2>/dev/null; }
 

@@ -10,7 +10,7 @@
 #   plain    the same flight unsecured: the capture does see both (it works)
 set -uo pipefail
 BUILD="$1"; SRC="$2"; DOMAIN="$3"; CASE="$4"
-. "$SRC/tests/deploy/netns_lib.sh"
+. "$SRC/deploy/netns_lib.sh"
 netns_test_start security_netns 8
 COMMON=(--domain "$DOMAIN" --transport lan)
 sec() { [ "$CASE" = encrypt ] && { echo --security; echo "$OUT/pki/$1"; }; return 0; }

@@ -1,4 +1,4 @@
-# Sourced by the deploy tests and deploy/measure_discovery.sh: "hosts" as
+# Sourced by deploy/measure_discovery.sh and the deploy tests (tests/deploy/, tests/security/): "hosts" as
 # network namespaces on one Linux bridge, each process in its own IPC and
 # mount namespace with a private /dev/shm (what separate machines or
 # containers without `ipc: host` are). Everything lives in namespaces this
