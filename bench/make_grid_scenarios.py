@@ -2,6 +2,8 @@
 """Writes deploy/scenarios/grid_{10,30,100}.yaml: the scale scenarios of the
 benchmarks. Deterministic (fixed seed), so re-running reproduces the files.
 
+usage: bench/make_grid_scenarios.py
+
 Initial positions: vehicle k sits near grid point k-1 of the formation (the
 same square lattice core/formation_shapes.cpp builds, leader at the corner,
 rows trailing along -x, columns along +y), but on a looser lattice
@@ -11,6 +13,7 @@ the formation has to contract and translate to reach the goal."""
 import math
 import os
 import random
+import sys
 
 kSpacing = 2.0        # m, desired nearest-neighbour distance (formation.spacing)
 kStartSpacing = 2.6   # m, lattice of the initial positions
@@ -116,6 +119,9 @@ def write(count, directory):
 
 
 if __name__ == "__main__":
+    if sys.argv[1:2] in (["-h"], ["--help"]):
+        print(__doc__.strip())
+        sys.exit(0)
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     for n in (10, 30, 100):
         write(n, os.path.join(root, "deploy", "scenarios"))

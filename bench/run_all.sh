@@ -70,7 +70,7 @@ while [ $# -gt 0 ]; do
     --ablation-builds) need_value "$@"; ABLATION_BUILDS="$2"; shift 2;;
     --hog-builds) need_value "$@"; HOG_BUILDS="$2"; shift 2;;
     --hog-variants) need_value "$@"; HOG_VARIANTS="$2"; shift 2;;
-    -h|--help) sed -n "2,43p" "$0"; exit 0;;
+    -h|--help) show_usage; exit 0;;
     *) die "unknown option '$1' (see --help)";;
   esac
 done

@@ -23,7 +23,7 @@ while [ $# -gt 0 ]; do
     --domain) need_value "$@"; DOMAIN="$2"; shift 2;;
     --csv) need_value "$@"; CSV="$2"; shift 2;;
     --build-dir) need_value "$@"; BUILD="$2"; shift 2;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0;;
+    -h|--help) show_usage; exit 0;;
     *) die "unknown option '$1' (see --help)";;
   esac
 done

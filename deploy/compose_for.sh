@@ -5,46 +5,45 @@
 # (used only when SWARM_DISCOVERY_SERVER is set), all on a user-defined
 # bridge network. Works with `docker compose` and Debian's docker-compose.
 #
+# usage: deploy/compose_for.sh SCENARIO.yaml [--agents-per-process N] [--duration S] [--security DIR] > compose.yaml
+#
 #   deploy/compose_for.sh deploy/scenarios/grid_30.yaml > compose.grid_30.yaml
 #   docker compose -f compose.grid_30.yaml up --exit-code-from ground_station
+#
+# --security DIR: DDS Security (docs/security.md) with the credentials of
+# deploy/make_pki.sh SCENARIO DIR; each container mounts only its own folder
+# DIR/<name> (read-only, at /run/quadswarm/security). Needs --agents-per-process 1.
+#
+# The file reads these variables when it is run (defaults in brackets):
+#   QUADSWARM_IMAGE [quadswarm:latest]  SWARM_DOMAIN [0]  SWARM_CLOCK [lockstep]
+#   SWARM_RUNS [./runs] (host directory for run directories, writable by SWARM_UID)
+#   SWARM_UID / SWARM_GID [10001] (the recorder's user, so it can write SWARM_RUNS)
+#   SWARM_DISCOVERY_SERVER [empty: multicast discovery; discovery_server:11811: the server service]
 set -euo pipefail
-usage() {
-  cat <<'TXT'
-usage: deploy/compose_for.sh SCENARIO.yaml [--agents-per-process N] [--duration S] [--security DIR] > compose.yaml
-
---security DIR: DDS Security (docs/security.md) with the credentials of
-deploy/make_pki.sh SCENARIO DIR; each container mounts only its own folder
-DIR/<name> (read-only, at /run/quadswarm/security). Needs --agents-per-process 1.
-
-The file reads these variables when it is run (defaults in brackets):
-  QUADSWARM_IMAGE [quadswarm:latest]  SWARM_DOMAIN [0]  SWARM_CLOCK [lockstep]
-  SWARM_RUNS [./runs] (host directory for run directories, writable by SWARM_UID)
-  SWARM_UID / SWARM_GID [10001] (the recorder's user, so it can write SWARM_RUNS)
-  SWARM_DISCOVERY_SERVER [empty: multicast discovery; discovery_server:11811: the server service]
-TXT
-}
-[ $# -ge 1 ] || { usage >&2; exit 2; }
-case "$1" in -h|--help) usage; exit 0;; esac
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # die, need_value, show_usage
+swarm_script compose_for
+[ $# -ge 1 ] || usage_error
+help_if_asked "$@"
 SCENARIO="$1"; shift
-[ -f "$SCENARIO" ] || { echo "compose_for: scenario file '$SCENARIO' not found" >&2; exit 2; }
+[ -f "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
 PER_PROC=1; DURATION=""; SECURITY=""
 while [ $# -gt 0 ]; do
   case "$1" in
-    --agents-per-process) PER_PROC="${2:-}"; shift 2;;
-    --duration) DURATION="${2:-}"; shift 2;;
-    --security) SECURITY="${2:-}"; shift 2;;
-    -h|--help) usage; exit 0;;
-    *) echo "compose_for: unknown option '$1' (see --help)" >&2; exit 2;;
+    --agents-per-process) need_value "$@"; PER_PROC="$2"; shift 2;;
+    --duration) need_value "$@"; DURATION="$2"; shift 2;;
+    --security) need_value "$@"; SECURITY="$2"; shift 2;;
+    -h|--help) show_usage; exit 0;;
+    *) die "unknown option '$1' (see --help)";;
   esac
 done
-[[ "$PER_PROC" =~ ^[1-9][0-9]*$ ]] || { echo "compose_for: --agents-per-process must be a whole number >= 1" >&2; exit 2; }
+[[ "$PER_PROC" =~ ^[1-9][0-9]*$ ]] || die "--agents-per-process must be a whole number >= 1"
 mapfile -t IDS < <(awk '/^vehicles:/{v=1;next} v&&/^[^ #-]/{v=0} v&&/id:/{match($0,/id: *[0-9]+/); s=substr($0,RSTART,RLENGTH); gsub(/[^0-9]/,"",s); print s}' "$SCENARIO")
-[ ${#IDS[@]} -gt 0 ] || { echo "compose_for: no vehicle ids found in $SCENARIO" >&2; exit 2; }
+[ ${#IDS[@]} -gt 0 ] || die "no vehicle ids found in $SCENARIO"
 if [ -n "$SECURITY" ]; then
-  [ "$PER_PROC" = 1 ] || { echo "compose_for: --security needs --agents-per-process 1 (one vehicle's credentials per agent)" >&2; exit 2; }
-  SECURITY="$(cd "$SECURITY" 2>/dev/null && pwd)" || { echo "compose_for: --security: no folder $SECURITY (deploy/make_pki.sh makes it)" >&2; exit 2; }
+  [ "$PER_PROC" = 1 ] || die "--security needs --agents-per-process 1 (one vehicle's credentials per agent)"
+  SECURITY="$(cd "$SECURITY" 2>/dev/null && pwd)" || die "--security: no folder $SECURITY (deploy/make_pki.sh makes it)"
   for name in sim_world ground_station "${IDS[@]/#/agent_}"; do
-    [ -f "$SECURITY/$name/permissions.p7s" ] || { echo "compose_for: --security: $SECURITY/$name missing (run deploy/make_pki.sh $SCENARIO $SECURITY)" >&2; exit 2; }
+    [ -f "$SECURITY/$name/permissions.p7s" ] || die "--security: $SECURITY/$name missing (run deploy/make_pki.sh $SCENARIO $SECURITY)"
   done
 fi
 # A service's credentials: its folder mounted alone, and the flag pointing at it.

@@ -6,17 +6,18 @@
 # discovery measurement of docs/deployment.md (10/30/60 participants,
 # multicast vs Discovery Server). Needs root and a Docker daemon
 # (deploy/setup_deploy.sh). Results in OUT (default runs/deploy-full-<date>).
-#   deploy/deploy_full_check.sh [--build-dir build] [--out DIR] [--repeat N]
+#   deploy/deploy_full_check.sh [--build-dir DIR (default: build, or $SWARM_BUILD_DIR)] [--out DIR] [--repeat N]
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="$ROOT/build"; OUT="$ROOT/runs/deploy-full-$(date +%Y%m%d-%H%M%S)"; REPEAT=1
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD ($SWARM_BUILD_DIR or build), die, need_value, show_usage
+swarm_script deploy_full_check
+OUT="$ROOT/runs/deploy-full-$(date +%Y%m%d-%H%M%S)"; REPEAT=1
 while [ $# -gt 0 ]; do
   case "$1" in
-    --build-dir) BUILD="$2"; shift 2;;
-    --out) OUT="$2"; shift 2;;
-    --repeat) REPEAT="$2"; shift 2;;
-    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0;;
-    *) echo "deploy_full_check: unknown option '$1'" >&2; exit 2;;
+    --build-dir) need_value "$@"; BUILD="$2"; shift 2;;
+    --out) need_value "$@"; OUT="$2"; shift 2;;
+    --repeat) need_value "$@"; REPEAT="$2"; shift 2;;
+    -h|--help) show_usage; exit 0;;
+    *) die "unknown option '$1' (see --help)";;
   esac
 done
 mkdir -p "$OUT"

@@ -162,6 +162,9 @@ def transport_args(plan, host):
 
 
 def main(argv):
+    if argv[:1] in (["-h"], ["--help"]):
+        print(__doc__.strip())
+        return
     if not ((len(argv) == 3 and argv[2] == "--print-plan") or (len(argv) == 4 and argv[2] == "--host")):
         print("usage: " + __doc__.split("Usage: ")[1].split("Exit 2")[0].strip(), file=sys.stderr)
         sys.exit(2)

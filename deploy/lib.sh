@@ -22,12 +22,28 @@
 #                         CLOCK DURATION DOMAIN OUT RUN_DIR BUILD QUIET, and
 #                         OPT_SHIFT to the words it used (0: not one of them)
 #   check_launcher_options  the checks of those values (DOMAIN, DURATION may be empty)
+#   show_usage            the script's help: its header comment (the lines after
+#                         the #! line, up to the first line that is not a comment)
+#   help_if_asked "$@"    -h or --help as the first argument: show_usage, exit 0
+#   usage_error           show_usage on stderr, exit 2 (no arguments where some are needed)
+#   check_scenario_file F dies unless F is an existing file
+#   read_scenario_ids F   IDS: the vehicle ids of scenario F, from sim_world --print-ids
+#                         (which parses and validates it: a bad file ends here with its message)
+#   read_scenario_duration F   DURATION, unless already set: F's run.duration_s (sim_world)
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${SWARM_BUILD_DIR:-$ROOT/build}"
 SWARM_SCRIPT="${SWARM_SCRIPT:-$(basename "$0" .sh)}"
 
 swarm_script() { SWARM_SCRIPT="$1"; }
+
+show_usage() {
+  sed -n '2,$ { /^#/!q; s/^# \{0,1\}//; p; }' "$0"
+}
+help_if_asked() {
+  case "${1:-}" in -h|--help) show_usage; exit 0;; esac
+}
+usage_error() { show_usage >&2; exit 2; }
 die() { echo "$SWARM_SCRIPT: $*" >&2; exit 2; }
 fail() { echo "$SWARM_SCRIPT: $*" >&2; exit 1; }
 warn() { echo "$SWARM_SCRIPT: warning: $*" >&2; }
@@ -95,4 +111,21 @@ check_launcher_options() {
   case "$CLOCK" in lockstep|realtime) ;; *) die "--clock must be lockstep or realtime";; esac
   [ -z "$DOMAIN" ] || { [[ "$DOMAIN" =~ ^[0-9]+$ ]] && [ "$DOMAIN" -le 232 ]; } || die "--domain must be 0..232"
   [ -z "$DURATION" ] || [[ "$DURATION" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--duration must be a number of seconds (got '$DURATION')"
+}
+
+check_scenario_file() {
+  [ -e "$1" ] || die "scenario file '$1' not found"
+  [ -f "$1" ] || die "scenario '$1' is not a file"
+}
+
+read_scenario_ids() {
+  require_exes sim_world/sim_world
+  mapfile -t IDS < <("$BUILD/sim_world/sim_world" "$1" --print-ids --log-level warn) && [ ${#IDS[@]} -gt 0 ] ||
+    die "cannot read the vehicle ids of '$1' (sim_world's message above)"
+}
+
+read_scenario_duration() {
+  require_exes sim_world/sim_world
+  [ -n "${DURATION:-}" ] || DURATION="$("$BUILD/sim_world/sim_world" "$1" --print-duration --log-level warn)" ||
+    die "cannot read run.duration_s of '$1'"
 }

@@ -16,33 +16,29 @@
 #
 # Re-running keeps every existing key and certificate (a changed scenario
 # gets the missing participants) and rewrites governance and permissions.
+#
+# usage: deploy/make_pki.sh SCENARIO.yaml DIR [options]
+#
+#   --level encrypt|sign   encrypt (default): discovery, liveliness, submessages and data
+#                          encrypted and authenticated (AES-GCM); sign: discovery,
+#                          liveliness and every submessage authenticated (GMAC) but in
+#                          plaintext (cheaper, no secrecy)
+#   --domains MIN-MAX      DDS domain ids the governance and permissions cover (default 0-232)
+#   --days N               validity of new certificates and of the permissions (default 3650)
+#   --probes N             also probe_1 .. probe_N, allowed on topics probe/* only
+#                          (bench/discovery_probe, for bench/security_cost.sh)
+#   -h, --help             this text
+#
+# Then: every executable takes --security DIR/<name> (or SWARM_SECURITY=DIR/<name>),
+# e.g. build/agents/agent SCENARIO --ids 3 --security DIR/agent_3;
+# deploy/run_swarm.sh SCENARIO --security DIR does it for a whole swarm.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 swarm_script make_pki
 
-usage() {
-  cat <<'TXT'
-usage: deploy/make_pki.sh SCENARIO.yaml DIR [options]
-
-  --level encrypt|sign   encrypt (default): discovery, liveliness, submessages and data
-                         encrypted and authenticated (AES-GCM); sign: discovery,
-                         liveliness and every submessage authenticated (GMAC) but in
-                         plaintext (cheaper, no secrecy)
-  --domains MIN-MAX      DDS domain ids the governance and permissions cover (default 0-232)
-  --days N               validity of new certificates and of the permissions (default 3650)
-  --probes N             also probe_1 .. probe_N, allowed on topics probe/* only
-                         (bench/discovery_probe, for bench/security_cost.sh)
-  -h, --help             this text
-
-Then: every executable takes --security DIR/<name> (or SWARM_SECURITY=DIR/<name>),
-e.g. build/agents/agent SCENARIO --ids 3 --security DIR/agent_3;
-deploy/run_swarm.sh SCENARIO --security DIR does it for a whole swarm.
-TXT
-}
-
-[ $# -ge 1 ] || { usage >&2; exit 2; }
-case "$1" in -h|--help) usage; exit 0;; esac
-[ $# -ge 2 ] || { usage >&2; exit 2; }
+[ $# -ge 1 ] || usage_error
+help_if_asked "$@"
+[ $# -ge 2 ] || usage_error
 SCENARIO="$1"; DIR="$2"; shift 2
 LEVEL=encrypt; DOMAINS="0-232"; DAYS=3650; PROBES=0
 while [ $# -gt 0 ]; do
@@ -51,7 +47,7 @@ while [ $# -gt 0 ]; do
     --domains) need_value "$@"; DOMAINS="$2"; shift 2;;
     --days) need_value "$@"; DAYS="$2"; shift 2;;
     --probes) need_value "$@"; PROBES="$2"; shift 2;;
-    -h|--help) usage; exit 0;;
+    -h|--help) show_usage; exit 0;;
     *) die "unknown option '$1' (see --help)";;
   esac
 done
@@ -68,9 +64,7 @@ DMIN="${BASH_REMATCH[1]}"; DMAX="${BASH_REMATCH[2]}"
 [[ "$PROBES" =~ ^[0-9]+$ ]] || die "--probes must be a whole number (got '$PROBES')"
 [ -f "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
 command -v openssl >/dev/null || die "openssl not found (apt-get install openssl)"
-require_exes sim_world/sim_world
-mapfile -t IDS < <("$BUILD/sim_world/sim_world" "$SCENARIO" --print-ids --log-level warn) && [ ${#IDS[@]} -gt 0 ] ||
-  die "cannot read the vehicle ids of '$SCENARIO' (sim_world's message above)"
+read_scenario_ids "$SCENARIO"
 
 # Topic names from the contract: `const string kTopicGoal = "swarm/mission/goal";`.
 IDL="$ROOT/idl/swarm.idl"

@@ -8,8 +8,10 @@
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 swarm_script measure_dashboard
-[ $# -ge 1 ] || die "usage: deploy/measure_dashboard.sh SCENARIO.yaml [--seconds S] [--domain N] [--port P] [--agents-per-process N] [--screenshot FILE]"
+[ $# -ge 1 ] || usage_error
+help_if_asked "$@"
 SCENARIO="$1"; shift
+check_scenario_file "$SCENARIO"
 SECONDS_=20; DOMAIN=106; PORT=18106; PER_PROC=1; SHOT=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -18,7 +20,8 @@ while [ $# -gt 0 ]; do
     --port) need_value "$@"; PORT="$2"; shift 2;;
     --agents-per-process) need_value "$@"; PER_PROC="$2"; shift 2;;
     --screenshot) need_value "$@"; SHOT="$2"; shift 2;;
-    *) die "unknown option '$1'";;
+    -h|--help) show_usage; exit 0;;
+    *) die "unknown option '$1' (see --help)";;
   esac
 done
 OUT="$(mktemp -d /tmp/measure_dashboard.XXXXXX)"

@@ -12,23 +12,24 @@
 #
 #   deploy/measure_discovery.sh [--counts 10,30,60] [--repeat 1] [--build-dir build] [--csv FILE] [--domain 230]
 set -uo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-COUNTS=10,30,60; REPEAT=1; BUILD="${SWARM_BUILD_DIR:-$ROOT/build}"; CSV=""; DOMAIN=230; IDLE=10
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD, die, need_value, show_usage
+swarm_script measure_discovery
+COUNTS=10,30,60; REPEAT=1; CSV=""; DOMAIN=230; IDLE=10
 while [ $# -gt 0 ]; do
   case "$1" in
-    --counts) COUNTS="$2"; shift 2;;
-    --repeat) REPEAT="$2"; shift 2;;
-    --build-dir) BUILD="$2"; shift 2;;
-    --csv) CSV="$2"; shift 2;;
-    --domain) DOMAIN="$2"; shift 2;;
-    --idle) IDLE="$2"; shift 2;;
-    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0;;
-    *) echo "measure_discovery: unknown option '$1'" >&2; exit 2;;
+    --counts) need_value "$@"; COUNTS="$2"; shift 2;;
+    --repeat) need_value "$@"; REPEAT="$2"; shift 2;;
+    --build-dir) need_value "$@"; BUILD="$2"; shift 2;;
+    --csv) need_value "$@"; CSV="$2"; shift 2;;
+    --domain) need_value "$@"; DOMAIN="$2"; shift 2;;
+    --idle) need_value "$@"; IDLE="$2"; shift 2;;
+    -h|--help) show_usage; exit 0;;
+    *) die "unknown option '$1' (see --help)";;
   esac
 done
 PROBE="$BUILD/bench/discovery_probe"
-[ -x "$PROBE" ] || { echo "measure_discovery: $PROBE not found (cmake --build build --target discovery_probe)" >&2; exit 2; }
-DS=$(command -v fast-discovery-server) || { echo "measure_discovery: fast-discovery-server not found (apt-get install fastdds-tools)" >&2; exit 2; }
+[ -x "$PROBE" ] || die "$PROBE not found (cmake --build build --target discovery_probe)"
+DS=$(command -v fast-discovery-server) || die "fast-discovery-server not found (apt-get install fastdds-tools)"
 . "$ROOT/deploy/netns_lib.sh"
 netns_require
 WORK=$(mktemp -d)

@@ -3,21 +3,19 @@
 # deploy/robustness_sweep.sh, its boundary.dat (per drop rate, the largest
 # delay at which every run was ok and the first delay at which one failed)
 # as a band in the delay x drop plane, several sweeps on one figure.
+#
+# usage: deploy/plot_boundary.sh OUT.png SWEEP_DIR [SWEEP_DIR...]
+#
+# Each SWEEP_DIR is an output directory of deploy/robustness_sweep.sh (it has a
+# boundary.dat). The figure shows, per drop probability, the last delay at which
+# all runs of the cell were ok (filled marker) and the first at which one failed
+# (open marker); the formation breaks between them.
 set -uo pipefail
 
-usage() {
-  cat <<'TXT'
-usage: deploy/plot_boundary.sh OUT.png SWEEP_DIR [SWEEP_DIR...]
-
-Each SWEEP_DIR is an output directory of deploy/robustness_sweep.sh (it has a
-boundary.dat). The figure shows, per drop probability, the last delay at which
-all runs of the cell were ok (filled marker) and the first at which one failed
-(open marker); the formation breaks between them.
-TXT
-}
-die() { echo "plot_boundary: $*" >&2; exit 2; }
-case "${1:-}" in -h|--help) usage; exit 0;; esac
-[ $# -ge 2 ] || { usage >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # die, show_usage
+swarm_script plot_boundary
+help_if_asked "$@"
+[ $# -ge 2 ] || usage_error
 OUT="$1"; shift
 command -v gnuplot >/dev/null || die "gnuplot not found (deploy/setup.sh installs gnuplot-nox)"
 PLOTS=""; i=0

@@ -11,27 +11,23 @@
 # works. Needs only bash, awk (POSIX; mawk is fine), sort and gnuplot.
 # Exit codes: 0 figures written (skipped ones are warned about), 1 gnuplot failed
 # or no figure could be drawn, 2 bad usage or missing input.
+#
+# usage: deploy/plot_run.sh RUN_DIR [options]
+#
+#   RUN_DIR           a run directory (states.csv, errors.csv, status.csv, mission.csv;
+#                     summary.json and scenario.yaml are used when present)
+#   --out DIR         where the PNG files go (default RUN_DIR/figures)
+#   --size WxH        image size in pixels (default 900x650)
+#   --zoom S          length of the zoomed first window of leader_controls.png, s (default 5)
+#   --terminal T      pngcairo or png (default: pngcairo when gnuplot has it, else png)
+#   --max-points N    at most N points per vehicle path and per time series (default 5000)
+#   --title TEXT      name shown in the figure titles (default: the scenario name from summary.json)
+#   --prefix P        prepend P to the file names (e.g. delta_ gives delta_trajectories.png)
+#   -h, --help        this text
+#
+# Writes trajectories.png, pair_errors.png, leader_controls.png and summary_metrics.png.
+# Example: deploy/plot_run.sh runs/paper_delta-20260101-120000-1234 --out docs/figures/delta
 set -uo pipefail
-
-usage() {
-  cat <<'TXT'
-usage: deploy/plot_run.sh RUN_DIR [options]
-
-  RUN_DIR           a run directory (states.csv, errors.csv, status.csv, mission.csv;
-                    summary.json and scenario.yaml are used when present)
-  --out DIR         where the PNG files go (default RUN_DIR/figures)
-  --size WxH        image size in pixels (default 900x650)
-  --zoom S          length of the zoomed first window of leader_controls.png, s (default 5)
-  --terminal T      pngcairo or png (default: pngcairo when gnuplot has it, else png)
-  --max-points N    at most N points per vehicle path and per time series (default 5000)
-  --title TEXT      name shown in the figure titles (default: the scenario name from summary.json)
-  --prefix P        prepend P to the file names (e.g. delta_ gives delta_trajectories.png)
-  -h, --help        this text
-
-Writes trajectories.png, pair_errors.png, leader_controls.png and summary_metrics.png.
-Example: deploy/plot_run.sh runs/paper_delta-20260101-120000-1234 --out docs/figures/delta
-TXT
-}
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # die, warn, need_value
 swarm_script plot_run
@@ -39,7 +35,7 @@ swarm_script plot_run
 RUN_DIR=""; OUT=""; SIZE="900x650"; ZOOM=5; TERM_CHOICE=""; TITLE=""; PREFIX=""; MAX_POINTS=5000
 while [ $# -gt 0 ]; do
   case "$1" in
-    -h|--help) usage; exit 0;;
+    -h|--help) show_usage; exit 0;;
     --out) need_value "$@"; OUT="$2"; shift 2;;
     --size) need_value "$@"; SIZE="$2"; shift 2;;
     --zoom) need_value "$@"; ZOOM="$2"; shift 2;;
@@ -51,7 +47,7 @@ while [ $# -gt 0 ]; do
     *) [ -z "$RUN_DIR" ] || die "only one RUN_DIR, got '$RUN_DIR' and '$1'"; RUN_DIR="$1"; shift;;
   esac
 done
-[ -n "$RUN_DIR" ] || { usage >&2; exit 2; }
+[ -n "$RUN_DIR" ] || usage_error
 [[ "$SIZE" =~ ^([1-9][0-9]{2,4})x([1-9][0-9]{2,4})$ ]] || die "--size must be WxH in pixels, e.g. 900x650 (got '$SIZE')"
 WIDTH="${BASH_REMATCH[1]}"; HEIGHT="${BASH_REMATCH[2]}"
 [[ "$ZOOM" =~ ^[0-9]+([.][0-9]+)?$ ]] && [ "$ZOOM" != 0 ] || die "--zoom must be a positive number of seconds (got '$ZOOM')"

@@ -4,8 +4,11 @@
 # (sim_world + one agent per vehicle + a recording ground_station, lockstep),
 # then print the run summary. Extra arguments go to deploy/run_swarm.sh,
 # e.g. --clock realtime.
+#
+# usage: deploy/quickstart.sh [deploy/run_swarm.sh options]
 set -euo pipefail
-source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD, help_if_asked
+help_if_asked "$@"
 cd "$ROOT"
 "$ROOT/deploy/setup.sh"
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then

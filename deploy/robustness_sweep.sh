@@ -11,53 +11,48 @@
 #   OUT/sweep_<metric>.png, OUT/boundary.dat, OUT/cells/<cell>_seed<N>/ (each run directory)
 # A run FAILED when a collision happened or the formation did not settle
 # (the scenario's run.settle_tolerance_m held for run.settle_hold_s) by the end.
+#
+# usage: deploy/robustness_sweep.sh SCENARIO.yaml [options]
+#
+#   --delays LIST         one-way delays in ms (default 0,20,50,100,150,200)
+#   --drops LIST          drop probabilities (default 0,0.1,0.3,0.5,0.7)
+#   --clock lockstep|realtime
+#                         default lockstep: the faults act in simulated time
+#                         (deterministic from the seeds, minutes for the grid).
+#                         realtime: on the wire (dds/fault_injection), each run
+#                         takes its duration in wall time.
+#   --seeds LIST          fault seeds, one run per seed and cell (default 1,2,3;
+#                         realtime: 1)
+#   --seed N              the same as --seeds N
+#   --extra-spec ITEMS    appended to every spec, e.g. jitter=10 or burst=200@0.05
+#   --duration S          simulated seconds per run (default 90)
+#   --in-process          lockstep only: fly each run in one process (build/bench/inprocess_faults)
+#                         with the same simulated-time model: the same trajectories as the
+#                         processes (tests/integration/test_simulated_faults.cpp), ~20x faster
+#   --jobs N              runs at a time, each on its own DDS domain from --domain on
+#                         (default lockstep 2, realtime 1: realtime runs compete for the CPU)
+#   --quick               2 x 2 grid (delays 0,100; drops 0,0.3), 70 s per run
+#   --reuse               keep runs of OUT that already have a summary.json (delete a run's
+#                         directory to fly it again), then tabulate the whole grid
+#   --out DIR             output directory (default runs/sweep-<scenario>-<date>-<time>)
+#   --domain N            DDS domain id (default 90)
+#   --build-dir DIR       where the executables are (default: build, or $SWARM_BUILD_DIR)
+#   -h, --help            this text
+#
+# Cost: lockstep, the default 6 x 5 grid x 3 seeds of paper_delta at 90 s is a
+# few minutes; realtime cells take their duration in wall time each (6 x 5 x 90 s
+# = 45 minutes for one seed). Realtime runs use --transport udp (the fault layer
+# needs a socket transport), the fault-free cell too, so cells differ only in
+# the faults; lockstep runs use the default local transport.
 set -uo pipefail
-
-usage() {
-  cat <<'TXT'
-usage: deploy/robustness_sweep.sh SCENARIO.yaml [options]
-
-  --delays LIST         one-way delays in ms (default 0,20,50,100,150,200)
-  --drops LIST          drop probabilities (default 0,0.1,0.3,0.5,0.7)
-  --clock lockstep|realtime
-                        default lockstep: the faults act in simulated time
-                        (deterministic from the seeds, minutes for the grid).
-                        realtime: on the wire (dds/fault_injection), each run
-                        takes its duration in wall time.
-  --seeds LIST          fault seeds, one run per seed and cell (default 1,2,3;
-                        realtime: 1)
-  --seed N              the same as --seeds N
-  --extra-spec ITEMS    appended to every spec, e.g. jitter=10 or burst=200@0.05
-  --duration S          simulated seconds per run (default 90)
-  --in-process          lockstep only: fly each run in one process (build/bench/inprocess_faults)
-                        with the same simulated-time model: the same trajectories as the
-                        processes (tests/integration/test_simulated_faults.cpp), ~20x faster
-  --jobs N              runs at a time, each on its own DDS domain from --domain on
-                        (default lockstep 2, realtime 1: realtime runs compete for the CPU)
-  --quick               2 x 2 grid (delays 0,100; drops 0,0.3), 70 s per run
-  --reuse               keep runs of OUT that already have a summary.json (delete a run's
-                        directory to fly it again), then tabulate the whole grid
-  --out DIR             output directory (default runs/sweep-<scenario>-<date>-<time>)
-  --domain N            DDS domain id (default 90)
-  --build-dir DIR       where the executables are (default: build, or $SWARM_BUILD_DIR)
-  -h, --help            this text
-
-Cost: lockstep, the default 6 x 5 grid x 3 seeds of paper_delta at 90 s is a
-few minutes; realtime cells take their duration in wall time each (6 x 5 x 90 s
-= 45 minutes for one seed). Realtime runs use --transport udp (the fault layer
-needs a socket transport), the fault-free cell too, so cells differ only in
-the faults; lockstep runs use the default local transport.
-TXT
-}
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD, die, need_value
 swarm_script robustness_sweep
 
-[ $# -ge 1 ] || { usage >&2; exit 2; }
-case "$1" in -h|--help) usage; exit 0;; esac
+[ $# -ge 1 ] || usage_error
+help_if_asked "$@"
 SCENARIO="$1"; shift
-[ -e "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
-[ -f "$SCENARIO" ] || die "scenario '$SCENARIO' is not a file"
+check_scenario_file "$SCENARIO"
 DELAYS="0,20,50,100,150,200"; DROPS="0,0.1,0.3,0.5,0.7"; CLOCK=lockstep; DURATION=90; SEEDS=""; EXTRA=""; JOBS=""; IN_PROCESS=0; OUT=""; DOMAIN=90; REUSE=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -74,7 +69,7 @@ while [ $# -gt 0 ]; do
     --out) need_value "$@"; OUT="$2"; shift 2;;
     --domain) need_value "$@"; DOMAIN="$2"; shift 2;;
     --build-dir) need_value "$@"; BUILD="$2"; shift 2;;
-    -h|--help) usage; exit 0;;
+    -h|--help) show_usage; exit 0;;
     *) die "unknown option '$1' (see --help)";;
   esac
 done
@@ -99,7 +94,6 @@ NAME="$(basename "$SCENARIO" .yaml)"
 [ -n "$OUT" ] || OUT="runs/sweep-$NAME-$(date +%Y%m%d-%H%M%S)"
 mkdir -p "$OUT/cells" || die "cannot create $OUT"
 OUT="$(cd "$OUT" && pwd)"
-
 
 total=$(( ${#DELAY_LIST[@]} * ${#DROP_LIST[@]} * ${#SEED_LIST[@]} )); n=0
 if [ "$CLOCK" = lockstep ]; then TRANSPORT_ARGS=(--fault-layer sim); else TRANSPORT_ARGS=(--transport udp --fault-layer wire); fi

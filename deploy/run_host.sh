@@ -3,38 +3,34 @@
 # a deployment file says (deploy/deployment_plan.py describes the format).
 # Run the same command on every host, in any order:
 #   deploy/run_swarm.sh SCENARIO --deployment FILE --host NAME
-# (run_swarm.sh hands --deployment runs to this script). It starts this host's
+# (run_swarm.sh hands --deployment runs to this script, deploy/run_host.sh). It starts this host's
 # processes, waits for the other hosts' (discovery) with progress lines and
 # ends with a message naming what is missing if they do not come within
 # --wait-timeout; then it waits for its processes to end (sim_world and the
 # agents at --duration, the recorder when settled or at --duration).
+#
+# usage: deploy/run_swarm.sh SCENARIO.yaml --deployment FILE (--host NAME | --print-plan) [options]
+#
+#   --deployment FILE     which host runs which processes (deploy/deployments/*.yaml)
+#   --host NAME           start this host's share
+#   --print-plan          print who runs where and exit
+#   --clock lockstep|realtime   (default lockstep)   --duration S (default: the scenario's)
+#   --domain N            override the file's DDS domain id
+#   --wait-timeout S      wall seconds to wait for the other hosts (default 120)
+#   --out DIR / --run-dir DIR   where this host's logs and the recording go (default runs/)
+#   --build-dir DIR       where the executables are (default: build, or $SWARM_BUILD_DIR)
+#   --quiet               no live lines from the recorder
+#   --security DIR        DDS Security: each of this host's processes gets DIR/<name> (sim_world,
+#                         ground_station, agent_<id>), copied here from the machine that ran
+#                         deploy/make_pki.sh (docs/security.md); agent groups of one vehicle only
 set -uo pipefail
-usage() {
-  cat <<'TXT'
-usage: deploy/run_swarm.sh SCENARIO.yaml --deployment FILE (--host NAME | --print-plan) [options]
-
-  --deployment FILE     which host runs which processes (deploy/deployments/*.yaml)
-  --host NAME           start this host's share
-  --print-plan          print who runs where and exit
-  --clock lockstep|realtime   (default lockstep)   --duration S (default: the scenario's)
-  --domain N            override the file's DDS domain id
-  --wait-timeout S      wall seconds to wait for the other hosts (default 120)
-  --out DIR / --run-dir DIR   where this host's logs and the recording go (default runs/)
-  --build-dir DIR       where the executables are (default: build, or $SWARM_BUILD_DIR)
-  --quiet               no live lines from the recorder
-  --security DIR        DDS Security: each of this host's processes gets DIR/<name> (sim_world,
-                        ground_station, agent_<id>), copied here from the machine that ran
-                        deploy/make_pki.sh (docs/security.md); agent groups of one vehicle only
-TXT
-}
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD, die, need_value, require_exes, stop_pids
 swarm_script run_swarm  # run_swarm.sh hands --deployment runs here: its users see its name
 
-[ $# -ge 1 ] || { usage >&2; exit 2; }
-case "$1" in -h|--help) usage; exit 0;; esac
+[ $# -ge 1 ] || usage_error
+help_if_asked "$@"
 SCENARIO="$1"; shift
-[ -e "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
-[ -f "$SCENARIO" ] || die "scenario '$SCENARIO' is not a file"
+check_scenario_file "$SCENARIO"
 DEPLOYMENT=""; HOST=""; PRINT=""; CLOCK=lockstep; DURATION=""; DOMAIN=""; WAIT=120; OUT=runs; RUN_DIR=""; QUIET=""; SECURITY=""
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -43,7 +39,7 @@ while [ $# -gt 0 ]; do
     --print-plan) PRINT=1; shift;;
     --wait-timeout) need_value "$@"; WAIT="$2"; shift 2;;
     --security) need_value "$@"; SECURITY="$2"; shift 2;;
-    -h|--help) usage; exit 0;;
+    -h|--help) show_usage; exit 0;;
     *) launcher_option "$@"  # --clock --duration --domain --out --run-dir --build-dir --quiet (lib.sh)
        [ "$OPT_SHIFT" -gt 0 ] || die "unknown option '$1' for a --deployment run (see --help)"
        shift "$OPT_SHIFT";;
@@ -78,8 +74,7 @@ done <<< "$PLAN"
 has_role() { local r; for r in "${ROLES[@]}"; do [ "$r" = "$1" ] && return 0; done; return 1; }
 require_exes sim_world/sim_world agents/agent ground_station/ground_station
 # The simulator parses and validates the scenario (a bad one ends here with its message).
-[ -n "$DURATION" ] || DURATION="$("$BUILD/sim_world/sim_world" "$SCENARIO" --print-duration --log-level warn)" ||
-  die "cannot read run.duration_s of '$SCENARIO'"
+read_scenario_duration "$SCENARIO"
 NAME="$(basename "$SCENARIO" .yaml)"
 [ -n "$RUN_DIR" ] || RUN_DIR="$OUT/$NAME-$HOST-$(date +%Y%m%d-%H%M%S)-$$"
 mkdir -p "$RUN_DIR" || die "cannot create $RUN_DIR"

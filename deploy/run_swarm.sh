@@ -4,66 +4,61 @@
 # recording ground_station; each process logs into the run directory. Stops
 # everything at the end or on Ctrl-C; exits non-zero if any process failed or,
 # with --until-settled, if the formation did not settle.
+#
+# usage: deploy/run_swarm.sh SCENARIO.yaml [options]
+#
+#   --clock lockstep|realtime   simulator clock (default lockstep: deterministic, fast)
+#   --duration S                simulated seconds (default: the scenario's run.duration_s)
+#   --until-settled             end as soon as the formation settled after the scenario's last timeline
+#                               event (exit 3 if not by --duration)
+#   --domain N                  DDS domain id 0..232 (default: $SWARM_DOMAIN or 0)
+#   --transport local|udp|lan   DDS transport (default local: UDP on 127.0.0.1 only;
+#                               lan: UDP only on all interfaces, multicast discovery)
+#   --agents-per-process N|auto host N agents per agent process (default 1: one process per vehicle);
+#                               auto: in lockstep the fastest layout measured (all agents in as few
+#                               processes as 25 per process allows, docs/performance.md), said on the
+#                               first line; one per vehicle in realtime, with --security or wire faults per vehicle
+#   --status-every N            agents publish their status (status.csv) every N-th cycle, 0 = never
+#                               (default 10 in lockstep: a status per cycle costs a sample and a
+#                               recorder wake-up on every tick; 1 in realtime)
+#   --state-faults SPEC         faults on the states the agents receive, e.g. delay=50,jitter=10,drop=0.2,seed=1
+#                               (also burst=LEN_MS@FRACTION; vehicles=2,3: see docs/robustness.md)
+#   --command-faults SPEC       faults on the commands the agents send
+#   --fault-layer sim|wire      sim (lockstep default): the simulator applies the specs in simulated
+#                               time, deterministic from their seeds; wire (realtime default, the only
+#                               choice there): the DDS fault transport delays and drops real datagrams
+#   --out DIR                   base directory of run directories (default runs)
+#   --run-dir DIR               exact run directory
+#   --build-dir DIR             where the executables are (default: build, or $SWARM_BUILD_DIR)
+#   --security DIR              DDS Security (docs/security.md): each process gets its folder DIR/<name>;
+#                               an empty or missing DIR (or one missing a participant of the scenario)
+#                               is first filled by deploy/make_pki.sh SCENARIO DIR (keys kept)
+#   --security-level encrypt|sign  what make_pki.sh makes a new DIR with (default encrypt)
+#   --rt-priority N             SCHED_FIFO at priority N (1..99) for sim_world and the agents; the recorder
+#                               stays normal (needs root, CAP_SYS_NICE or an rtprio limit; docs/performance.md)
+#   --lock-memory               sim_world and the agents lock their memory (mlockall)
+#   --dashboard PORT            also serve the live dashboard (ground_station serve, docs/dashboard.md)
+#                               on http://127.0.0.1:PORT/ for the run (0: any free port)
+#   --dashboard-bind ADDR       the dashboard's address (default 127.0.0.1; 0.0.0.0: every interface, warned)
+#   --ros2-names                ROS 2 topic and type names on every process (rt/swarm/state,
+#                               swarm_msgs::msg::dds_::SwarmState_; or SWARM_ROS2_NAMES=1): ROS 2 tools
+#                               see the swarm (docs/interop.md); not with --security
+#   --quiet                     no live lines
+#   -h, --help                  this text
+#
+# Across machines or containers (one host's share, from a deployment file):
+#   deploy/run_swarm.sh SCENARIO.yaml --deployment FILE --host NAME [--wait-timeout S]
+#   deploy/run_swarm.sh SCENARIO.yaml --deployment FILE --print-plan
+#   (deploy/run_host.sh --help; docs/deployment.md)
 set -uo pipefail
-
-usage() {
-  cat <<'TXT'
-usage: deploy/run_swarm.sh SCENARIO.yaml [options]
-
-  --clock lockstep|realtime   simulator clock (default lockstep: deterministic, fast)
-  --duration S                simulated seconds (default: the scenario's run.duration_s)
-  --until-settled             end as soon as the formation settled after the scenario's last timeline
-                              event (exit 3 if not by --duration)
-  --domain N                  DDS domain id 0..232 (default: $SWARM_DOMAIN or 0)
-  --transport local|udp|lan   DDS transport (default local: UDP on 127.0.0.1 only;
-                              lan: UDP only on all interfaces, multicast discovery)
-  --agents-per-process N|auto host N agents per agent process (default 1: one process per vehicle);
-                              auto: in lockstep the fastest layout measured (all agents in as few
-                              processes as 25 per process allows, docs/performance.md), said on the
-                              first line; one per vehicle in realtime, with --security or wire faults per vehicle
-  --status-every N            agents publish their status (status.csv) every N-th cycle, 0 = never
-                              (default 10 in lockstep: a status per cycle costs a sample and a
-                              recorder wake-up on every tick; 1 in realtime)
-  --state-faults SPEC         faults on the states the agents receive, e.g. delay=50,jitter=10,drop=0.2,seed=1
-                              (also burst=LEN_MS@FRACTION; vehicles=2,3: see docs/robustness.md)
-  --command-faults SPEC       faults on the commands the agents send
-  --fault-layer sim|wire      sim (lockstep default): the simulator applies the specs in simulated
-                              time, deterministic from their seeds; wire (realtime default, the only
-                              choice there): the DDS fault transport delays and drops real datagrams
-  --out DIR                   base directory of run directories (default runs)
-  --run-dir DIR               exact run directory
-  --build-dir DIR             where the executables are (default: build, or $SWARM_BUILD_DIR)
-  --security DIR              DDS Security (docs/security.md): each process gets its folder DIR/<name>;
-                              an empty or missing DIR (or one missing a participant of the scenario)
-                              is first filled by deploy/make_pki.sh SCENARIO DIR (keys kept)
-  --security-level encrypt|sign  what make_pki.sh makes a new DIR with (default encrypt)
-  --rt-priority N             SCHED_FIFO at priority N (1..99) for sim_world and the agents; the recorder
-                              stays normal (needs root, CAP_SYS_NICE or an rtprio limit; docs/performance.md)
-  --lock-memory               sim_world and the agents lock their memory (mlockall)
-  --dashboard PORT            also serve the live dashboard (ground_station serve, docs/dashboard.md)
-                              on http://127.0.0.1:PORT/ for the run (0: any free port)
-  --dashboard-bind ADDR       the dashboard's address (default 127.0.0.1; 0.0.0.0: every interface, warned)
-  --ros2-names                ROS 2 topic and type names on every process (rt/swarm/state,
-                              swarm_msgs::msg::dds_::SwarmState_; or SWARM_ROS2_NAMES=1): ROS 2 tools
-                              see the swarm (docs/interop.md); not with --security
-  --quiet                     no live lines
-  -h, --help                  this text
-
-Across machines or containers (one host's share, from a deployment file):
-  deploy/run_swarm.sh SCENARIO.yaml --deployment FILE --host NAME [--wait-timeout S]
-  deploy/run_swarm.sh SCENARIO.yaml --deployment FILE --print-plan
-  (deploy/run_host.sh --help; docs/deployment.md)
-TXT
-}
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 swarm_script run_swarm
 
-[ $# -ge 1 ] || { usage >&2; exit 2; }
-case "$1" in -h|--help) usage; exit 0;; esac
+[ $# -ge 1 ] || usage_error
+help_if_asked "$@"
 SCENARIO="$1"; shift
-[ -e "$SCENARIO" ] || die "scenario file '$SCENARIO' not found"
-[ -f "$SCENARIO" ] || die "scenario '$SCENARIO' is not a file"
+check_scenario_file "$SCENARIO"
 
 # Across hosts: a deployment file says which host runs what (deploy/run_host.sh).
 for arg in "$@"; do
@@ -88,7 +83,7 @@ while [ $# -gt 0 ]; do
     --lock-memory) LOCK_MEMORY=(--lock-memory); shift;;
     --dashboard-bind) need_value "$@"; DASHBOARD_BIND="$2"; shift 2;;
     --ros2-names) ROS2_NAMES=(--ros2-names); shift;;
-    -h|--help) usage; exit 0;;
+    -h|--help) show_usage; exit 0;;
     *) launcher_option "$@"  # --clock --duration --domain --out --run-dir --build-dir --quiet (lib.sh)
        [ "$OPT_SHIFT" -gt 0 ] || die "unknown option '$1' (see --help)"
        shift "$OPT_SHIFT";;
@@ -112,10 +107,8 @@ require_exes sim_world/sim_world agents/agent ground_station/ground_station
 
 # Vehicle ids and duration from the simulator, which parses and validates the
 # scenario (a bad one ends here with its message).
-mapfile -t IDS < <("$BUILD/sim_world/sim_world" "$SCENARIO" --print-ids --log-level warn) && [ ${#IDS[@]} -gt 0 ] ||
-  die "cannot read the vehicle ids of '$SCENARIO' (sim_world's message above)"
-[ -n "$DURATION" ] || DURATION="$("$BUILD/sim_world/sim_world" "$SCENARIO" --print-duration --log-level warn)" ||
-  die "cannot read run.duration_s of '$SCENARIO'"
+read_scenario_ids "$SCENARIO"
+read_scenario_duration "$SCENARIO"
 DUR_ARGS=(--duration "$DURATION")
 # --agents-per-process auto: a lockstep batch is fastest with few agent
 # processes (each process is hand-offs per tick on a few cores; 25 per process

@@ -5,30 +5,26 @@
 # the real processes (deploy/run_swarm.sh, lockstep). Prints the table and
 # writes everything into the output directory. Exit 0 when the targets hold
 # (0 collisions, 0 obstacle entries, >= 95 % settled), 3 otherwise.
+#
+# usage: deploy/safety_campaign.sh [options]
+#
+#   --missions N      missions flown in process (default 200; seeds FIRST..FIRST+N-1)
+#   --first-seed S    seed of the first mission (default 1)
+#   --processes K     of these, fly the first K with at most 10 vehicles also through the
+#                     real processes (default 3; 0: none)
+#   --domain N        DDS domain for the process runs (default 120)
+#   --out DIR         output directory (default runs/safety_campaign)
+#   --build-dir DIR   where the executables are (default: build, or $SWARM_BUILD_DIR)
+#   -h, --help        this text
+#
+# Replay one mission: build/tests/campaign/safety_campaign --replay SEED > m.yaml
+#                     deploy/run_swarm.sh m.yaml
 set -uo pipefail
 
-usage() {
-  cat <<'TXT'
-usage: deploy/safety_campaign.sh [options]
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD, die, need_value, show_usage
+swarm_script safety_campaign
 
-  --missions N      missions flown in process (default 200; seeds FIRST..FIRST+N-1)
-  --first-seed S    seed of the first mission (default 1)
-  --processes K     of these, fly the first K with at most 10 vehicles also through the
-                    real processes (default 3; 0: none)
-  --domain N        DDS domain for the process runs (default 120)
-  --out DIR         output directory (default runs/safety_campaign)
-  --build-dir DIR   where the executables are (default: build, or $SWARM_BUILD_DIR)
-  -h, --help        this text
-
-Replay one mission: build/tests/campaign/safety_campaign --replay SEED > m.yaml
-                    deploy/run_swarm.sh m.yaml
-TXT
-}
-die() { echo "safety_campaign: $*" >&2; exit 2; }
-need_value() { [ $# -ge 2 ] && [ -n "$2" ] || die "option $1 needs a value (see --help)"; }
-
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-MISSIONS=200; FIRST=1; PROCESSES=3; DOMAIN=120; OUT="runs/safety_campaign"; BUILD="${SWARM_BUILD_DIR:-$ROOT/build}"
+MISSIONS=200; FIRST=1; PROCESSES=3; DOMAIN=120; OUT="runs/safety_campaign"
 while [ $# -gt 0 ]; do
   case "$1" in
     --missions) need_value "$@"; MISSIONS="$2"; shift 2;;
@@ -37,7 +33,7 @@ while [ $# -gt 0 ]; do
     --domain) need_value "$@"; DOMAIN="$2"; shift 2;;
     --out) need_value "$@"; OUT="$2"; shift 2;;
     --build-dir) need_value "$@"; BUILD="$2"; shift 2;;
-    -h|--help) usage; exit 0;;
+    -h|--help) show_usage; exit 0;;
     *) die "unknown option '$1' (see --help)";;
   esac
 done

@@ -22,25 +22,21 @@
 # reports in which our code is at fault and the run fails on those only.
 # ASan/UBSan: any report fails the run; the one Fast DDS defect switched off
 # is named where ASAN_OPTIONS is set, leaks in deploy/sanitizers/lsan.supp.
+#
+# usage: deploy/sanitize.sh [tsan|asan|all] [options] [-- ctest arguments]
+#
+#   tsan | asan | all   which sanitizer build to run (default all)
+#   --quick             the representative part CI runs, not the whole tiers
+#   --jobs N            parallel ctest jobs (default 2)
+#   --build-root DIR    where build-tsan and build-asan go (default: the repository)
+#   -h, --help          this text
+#
+# Examples:
+#   deploy/sanitize.sh tsan --quick
+#   deploy/sanitize.sh asan -- -R Scenario
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 swarm_script sanitize
-
-usage() {
-  cat <<'TXT'
-usage: deploy/sanitize.sh [tsan|asan|all] [options] [-- ctest arguments]
-
-  tsan | asan | all   which sanitizer build to run (default all)
-  --quick             the representative part CI runs, not the whole tiers
-  --jobs N            parallel ctest jobs (default 2)
-  --build-root DIR    where build-tsan and build-asan go (default: the repository)
-  -h, --help          this text
-
-Examples:
-  deploy/sanitize.sh tsan --quick
-  deploy/sanitize.sh asan -- -R Scenario
-TXT
-}
 
 WHICH=all; QUICK=0; JOBS=2; BUILD_ROOT="$ROOT"; EXTRA=()
 while [ $# -gt 0 ]; do
@@ -49,7 +45,7 @@ while [ $# -gt 0 ]; do
     --quick) QUICK=1; shift;;
     --jobs) need_value "$@"; JOBS="$2"; shift 2;;
     --build-root) need_value "$@"; BUILD_ROOT="$2"; shift 2;;
-    -h|--help) usage; exit 0;;
+    -h|--help) show_usage; exit 0;;
     --) shift; EXTRA=("$@"); break;;
     *) die "unknown argument '$1' (see --help)";;
   esac

@@ -2,7 +2,11 @@
 # Installs every Debian package this project needs to build, test, run and plot.
 # Idempotent: when everything is already present it prints nothing and exits 0.
 # Needs root (or sudo) only when something is missing.
+#
+# usage: deploy/setup.sh
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # help_if_asked
+help_if_asked "$@"
 
 PACKAGES=(
   cmake g++ make git pkg-config

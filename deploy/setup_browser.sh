@@ -4,7 +4,11 @@
 # outside the repository, ${SWARM_NPM_DIR:-~/.cache/quadswarm/npm}. Idempotent
 # and quiet when it is there. Without npm or the registry it says so and exits
 # 0: the browser tests then skip with that reason (tests/browser/).
+#
+# usage: deploy/setup_browser.sh
 set -uo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # help_if_asked
+help_if_asked "$@"
 VERSION=24.9.0   # the newest puppeteer-core that runs on Debian 12's node 18 (engines: node >= 18)
 DIR="${SWARM_NPM_DIR:-${HOME:-/root}/.cache/quadswarm/npm}"
 have="$(node -p "require('$DIR/node_modules/puppeteer-core/package.json').version" 2>/dev/null || true)"

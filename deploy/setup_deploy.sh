@@ -7,7 +7,11 @@
 # answers (dockerd --iptables=false, log in /var/log/quadswarm/dockerd.log).
 # Needs root; without it, it says what is missing and exits 0: the deploy
 # tests then skip with the reason.
+#
+# usage: deploy/setup_deploy.sh
 set -uo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # help_if_asked
+help_if_asked "$@"
 PACKAGES=(docker.io docker-compose debootstrap fastdds-tools iproute2 util-linux tar python3-yaml)
 DOCKER=/usr/bin/docker
 missing=()

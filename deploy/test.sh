@@ -3,8 +3,11 @@
 # build everything (-j2) and run ctest (unit, functional, multi-process,
 # closed-loop and fuzz tiers; each test on its own DDS domain id).
 # Extra arguments go to ctest, e.g. -L unit or -R Lockstep.
+#
+# usage: deploy/test.sh [ctest arguments]
 set -euo pipefail
-source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # ROOT, BUILD, help_if_asked
+help_if_asked "$@"
 cd "$ROOT"
 "$ROOT/deploy/setup.sh"
 # The deploy tier (ctest -L deploy): Docker, debootstrap, the Discovery Server.

@@ -9,19 +9,19 @@
 # --prebuilt BUILD_DIR, --network MODE (passed to docker build; default host,
 # so apt in the build reaches the archive also under dockerd --iptables=false).
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"  # ROOT, die, need_value, show_usage
+swarm_script build_image
 TAG=quadswarm:latest; BASE=""; PREBUILT=""; NETWORK=host
 # Debian's docker.io client when present (matches its daemon; has BuildKit built in).
 DOCKER="${DOCKER:-$(command -v /usr/bin/docker || echo docker)}"
-die() { echo "build_image: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --tag) TAG="${2:-}"; shift 2;;
-    --base) BASE="${2:-}"; shift 2;;
+    --tag) need_value "$@"; TAG="$2"; shift 2;;
+    --base) need_value "$@"; BASE="$2"; shift 2;;
     --local-base) BASE="$("$ROOT/deploy/container/make_base.sh")"; shift;;
-    --prebuilt) PREBUILT="${2:-}"; shift 2;;
-    --network) NETWORK="${2:-}"; shift 2;;
-    -h|--help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0;;
+    --prebuilt) need_value "$@"; PREBUILT="$2"; shift 2;;
+    --network) need_value "$@"; NETWORK="$2"; shift 2;;
+    -h|--help) show_usage; exit 0;;
     *) die "unknown option '$1' (see --help)";;
   esac
 done

@@ -1,12 +1,12 @@
 #!/bin/sh
-# Container entrypoint: runs one of the programs with the given arguments.
+# Container entrypoint (deploy/container/entrypoint.sh): runs one of the programs with the given arguments.
 # A scenario given by bare name (paper_delta.yaml) is taken from the image's
 # /opt/quadswarm/scenarios when no such file is in the working directory.
 # SWARM_TRANSPORT defaults to lan in the image (UDP only, no /dev/shm needed).
 set -e
 usage() {
   cat <<'TXT'
-usage: docker run IMAGE PROGRAM [ARGS...]
+usage: docker run IMAGE PROGRAM [ARGS...]   (the image's entrypoint.sh)
 
   sim_world SCENARIO [options]        the simulator (sim_world --help)
   agent SCENARIO --ids N [options]    one agent process (agent --help)

@@ -9,6 +9,8 @@
 #   deploy/container/make_base.sh [IMAGE]      (default quadswarm-base:bookworm)
 #   docker build --build-arg BASE=quadswarm-base:bookworm -f deploy/container/Dockerfile .
 set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/../lib.sh"  # help_if_asked
+help_if_asked "$@"
 IMAGE="${1:-quadswarm-base:bookworm}"
 CACHE="${QUADSWARM_CACHE:-/var/cache/quadswarm}"
 MIRROR="${DEBIAN_MIRROR:-http://deb.debian.org/debian}"

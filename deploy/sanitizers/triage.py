@@ -81,6 +81,9 @@ def reports(text):
 
 
 def main(paths):
+    if paths[:1] in (["-h"], ["--help"]):
+        print(__doc__.strip())
+        return 0
     ours, foreign = [], Counter()
     for path in paths:
         with open(path, errors="replace") as f:

@@ -56,3 +56,8 @@ add_test(NAME sanitizer_triage_fast_dds_only_passes COMMAND ${Python3_EXECUTABLE
 set_tests_properties(sanitizer_triage_fast_dds_only_passes PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "triage: 0 report\\(s\\) in our code, 2 in third-party")
 swarm_unit_test(test_dashboard_model SOURCES test_dashboard_model.cpp DEPS dashboard_model nlohmann_json::nlohmann_json)
+
+# Every script of deploy/ and bench/: --help exits 0 with its usage and starts
+# nothing; an option without its value is one line and exit 2 (the script says how).
+add_test(NAME scripts_help_and_missing_values COMMAND ${PROJECT_SOURCE_DIR}/tests/unit/test_scripts_cli.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts_help_and_missing_values PROPERTIES LABELS unit TIMEOUT 120)
