@@ -111,7 +111,7 @@ TEST(FaultConfig, RejectsBadItemsNamingThem) {
       {"burst=200", "burst=200"},         // no fraction
       {"burst=200@1", "burst=200@1"},     // fraction not below 1
       {"burst=-5@0.1", "burst=-5@0.1"},   // negative length
-      {"delay=20000", "delay=20000"},     // over 10 s (core/link_faults' bound, shared since issue 11)
+      {"delay=20000", "delay=20000"},     // over 10 s (core/link_faults' bound, shared by both layers)
       {"drop=0.1,vehicles=2", "vehicles="},  // per-vehicle selection is the simulated layer's
   };
   for (const Case& c : cases) {
@@ -133,7 +133,7 @@ TEST(FaultConfig, BurstsParseEnableAndRoundTrip) {
   EXPECT_EQ(FaultConfig::parse("delay=5").to_string(), "delay=5,jitter=0,drop=0,seed=1");  // unchanged without bursts
 }
 
-// Issue 11: one parser for both fault layers. The wire layer's text means
+// One parser for both fault layers. The wire layer's text means
 // what sim_world's --state-faults means (core/link_faults), and a spec one
 // accepts the other accepts too (vehicles= aside).
 TEST(FaultConfig, ParsesAsTheSimulatedLayerDoes) {

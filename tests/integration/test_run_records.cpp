@@ -27,7 +27,7 @@ std::string renamed_scenario(const std::string& dir, const std::string& base, co
   return path;
 }
 
-// Issue 11: `ground_station record --idle-timeout 3` on an empty domain never
+// `ground_station record --idle-timeout 3` on an empty domain never
 // stopped: the timeout only counted once a state had arrived.
 TEST(RunRecords, RecorderOnAnEmptyDomainStopsAfterItsIdleTimeout) {
   const std::string dir = scratch_dir("idle_timeout_empty_domain");
@@ -43,7 +43,7 @@ TEST(RunRecords, RecorderOnAnEmptyDomainStopsAfterItsIdleTimeout) {
   EXPECT_EQ(s["state_samples"].get<int>(), 0);
 }
 
-// Issue 11: summary.json and sim_stats.json were written by hand and did not
+// summary.json and sim_stats.json were written by hand and did not
 // escape the scenario name: a name with a quote made both unreadable.
 TEST(RunRecords, ScenarioNameWithQuotesGivesValidJsonFiles) {
   const std::string dir = scratch_dir("json_scenario_name");
@@ -85,7 +85,7 @@ nlohmann::json lockstep_with_stalled_recorder(const std::string& dir, int domain
   return read_json(dir + "/run/summary.json");
 }
 
-// Issue 9: "Under load the recorder missed 433 of 25,001 lockstep ticks":
+// "Under load the recorder missed 433 of 25,001 lockstep ticks":
 // the recorder was not part of the lockstep handshake, so a recorder
 // descheduled for a moment lost whatever overflowed its history. Now it reads
 // the reliable state batches and the simulator runs at most
@@ -118,7 +118,7 @@ TEST(RunRecords, LockstepRecordWithAHoleExitsIncomplete) {
   EXPECT_GE(read_json(dir + "/sim_stats.json")["recorder_timeouts"].get<int>(), 1);
 }
 
-// Issue 9: "When sim_world stalled ~0.8 s it ran the missed ticks in a burst,
+// "When sim_world stalled ~0.8 s it ran the missed ticks in a burst,
 // commands looked stale in simulated time and every vehicle went into
 // failsafe." sim_world is stopped (SIGSTOP) for 0.8 s in a realtime flight:
 // it must slip (simulated time falls behind, no catch-up burst), no vehicle
@@ -174,7 +174,7 @@ std::set<std::string> shm_files_of(const std::vector<pid_t>& pids) {
   return files;
 }
 
-// Issue 9: "six agent processes aborted ... interprocess_exception ...
+// "six agent processes aborted ... interprocess_exception ...
 // Interprocess mutex timeout ... /dev/shm held ~300 stale segments from
 // earlier killed processes". No process maps Fast DDS shared memory any more
 // (dds/participant.cpp: UDP only, no data sharing), so a swarm killed with
@@ -211,7 +211,7 @@ TEST(RunRecords, NoProcessMapsSharedMemorySoAKilledSwarmLeavesNoLockBehind) {
   for (auto& a : swarm.agents) EXPECT_TRUE(a->running());
 }
 
-// Issue 9 item 7: out-of-bounds events were in events.csv but not counted in
+// Out-of-bounds events were in events.csv but not counted in
 // summary.json. The world's ceiling (0.8 m) is below the altitude set point
 // (1 m): every vehicle leaves the limits once, on its climb.
 TEST(RunRecords, OutOfBoundsEventsAreCountedInTheSummary) {

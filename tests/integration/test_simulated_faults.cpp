@@ -82,7 +82,7 @@ std::size_t differing_rows(const std::string& a, const std::string& b) {
 const std::vector<std::string> kFaults{"--state-faults", "delay=30,jitter=20,drop=0.2,seed=3", "--command-faults",
                                        "delay=20,jitter=5,drop=0.1,burst=100@0.05,seed=4"};
 
-// Issue 16.3: same specs and seeds -> identical states.csv; another seed differs.
+// Same specs and seeds -> identical states.csv; another seed differs.
 TEST(SimulatedFaults, SameSeedsSameStatesOtherSeedDiffers) {
   const auto a = fly("simfaults_seed_a", 205, kFaults, 20);
   const auto b = fly("simfaults_seed_b", 206, kFaults, 20);
@@ -99,7 +99,7 @@ TEST(SimulatedFaults, SameSeedsSameStatesOtherSeedDiffers) {
   EXPECT_EQ(a.stats["simulated_faults"].dump(), b.stats["simulated_faults"].dump());
 }
 
-// Issue 16.3: a fault-free spec is the fault-free run bit for bit, and a
+// A fault-free spec is the fault-free run bit for bit, and a
 // 200 ms state delay changes the trajectory.
 TEST(SimulatedFaults, FaultFreeSpecIsTheFaultFreeRunAnd200msDelayActsOnTheLaw) {
   const auto plain = fly("simfaults_plain", 208, {}, 20);
@@ -141,7 +141,7 @@ TEST(SimulatedFaults, LockstepProcessesMatchTheInProcessModel) {
   }
 }
 
-// Issue 16.5: only vehicle 2's link is bad (every command lost): it never
+// Only vehicle 2's link is bad (every command lost): it never
 // leaves the ground, the others fly, and the agents all keep answering.
 TEST(SimulatedFaults, VehiclesTargetsOneLink) {
   const auto run = fly("simfaults_vehicle2", 212, {"--command-faults", "drop=1,vehicles=2"}, 10);

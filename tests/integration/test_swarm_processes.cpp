@@ -45,7 +45,7 @@ TEST(SwarmProcesses, PaperDeltaLockstepConvergesAndMatchesInProcess) {
   // ~6600), and counts them; without load it misses none.
   EXPECT_LE(s["state_ticks_missed"].get<double>(), 0.1 * s["state_samples"].get<double>());
   // The DDS receive thread that takes a tick's last answer advances the
-  // world and publishes the next state itself (issue 12: no hand-off to the
+  // world and publishes the next state itself (no hand-off to the
   // tick thread); the tick thread steps only after a timeout or when nothing
   // is awaited. Bit-identical to the in-process run all the same (below).
   // (The recorder stopped at the settle; the simulator, still flying, stops
@@ -79,7 +79,7 @@ TEST(SwarmProcesses, PaperDeltaLockstepConvergesAndMatchesInProcess) {
   }
 }
 
-// Issue 11: one RunStatistics for the recorder and the in-process runner.
+// One RunStatistics for the recorder and the in-process runner.
 // The delta settles (~66 s), a goal move at 80 s breaks it and it settles
 // again: the recorder used to report the second settle time as settled_at
 // where run_in_process reported the first. Now both report both, and the
@@ -199,7 +199,7 @@ TEST(SwarmProcesses, LauncherFliesPaperDelta) {
   expect_delta_converged(read_json(dir + "/run/summary.json"), 0.05);
 }
 
-// Issue 12: --agents-per-process auto takes the fastest lockstep layout (here
+// --agents-per-process auto takes the fastest lockstep layout (here
 // the three agents in one process) and says so on the launcher's first line;
 // in realtime it keeps one process per vehicle. A bad value is one line, exit 2.
 TEST(SwarmProcesses, LauncherAutoLayoutBatchesLockstepAndSaysSo) {
@@ -263,7 +263,7 @@ TEST(SwarmProcesses, LauncherUntilSettledWaitsForTheTimelinesLastEvent) {
   EXPECT_NEAR(s["settled_at_s"].get<double>(), ref.settled_at, 1e-9);
 }
 
-// Issue 12: the launcher's lockstep default publishes agent status every 10th
+// The launcher's lockstep default publishes agent status every 10th
 // cycle, and the recorder keeps every one of them (and every tick).
 TEST(SwarmProcesses, LauncherLockstepStatusEveryTenthCycleIsRecordedWhole) {
   const std::string dir = scratch_dir("launcher_status_every");
@@ -281,7 +281,7 @@ TEST(SwarmProcesses, LauncherLockstepStatusEveryTenthCycleIsRecordedWhole) {
   EXPECT_LE(s["status_samples"].get<int>(), 3 * 201);
 }
 
-// Issue 12: the recorder is off the per-tick hand-off. It reads the reliable
+// The recorder is off the per-tick hand-off. It reads the reliable
 // state batches (idl/swarm.idl, kTopicStateBatch) and the lockstep simulator
 // runs up to kRecorderWindowTicks ahead of its acknowledgements, no further.
 // A recorder stopped (SIGSTOP) for 0.6 s, inside its 1 s liveliness lease:
@@ -324,7 +324,7 @@ TEST(SwarmProcesses, LockstepSimulatorRunsAtMostItsWindowAheadOfAStoppedRecorder
               static_cast<unsigned long long>(at_stop), static_cast<unsigned long long>(after), msg::kRecorderWindowTicks);
 }
 
-// Issue 12: one command topic with a partition per vehicle. sim_world takes a
+// One command topic with a partition per vehicle. sim_world takes a
 // vehicle's command only from a writer in that vehicle's partition: a writer
 // in partition vehicle_2 cannot command vehicle 1 (what access control
 // permissions rely on, idl/swarm.idl), while the real agents 2 and 3 fly.
@@ -359,7 +359,7 @@ TEST(SwarmProcesses, CommandFromAnotherVehiclesPartitionIsRefused) {
             std::string::npos);
 }
 
-// Issue 12: an agent process hosting several vehicles sends their commands as
+// An agent process hosting several vehicles sends their commands as
 // one CommandBatch per cycle, its writer in exactly their partitions. sim_world
 // takes from a batch only the commands for those vehicles: a batch writer in
 // partition vehicle_2 cannot command vehicle 1, nor can a single-command writer

@@ -122,7 +122,7 @@ TEST(Interop, CycloneReadsEveryLockstepTickAndCommandsTheSwarmOverLan) {
   fly_with_cyclone("interop_lan", {"lan", "cyclone_lan.xml", 80});
 }
 
-// Issue 15: every process with --ros2-names (topics rt/swarm/..., types
+// Every process with --ros2-names (topics rt/swarm/..., types
 // swarm_msgs::msg::dds_::X_), Cyclone reading and commanding under the same
 // names, as a ROS 2 node on rmw_cyclonedds_cpp would.
 TEST(Interop, CycloneFollowsPaperDeltaUnderRos2Names) {

@@ -114,7 +114,7 @@ ParticipantOptions options(bool ros2_names) {
   return o;
 }
 
-// Issue 15: the contract version is in every type name (idl/swarm.idl:
+// The contract version is in every type name (idl/swarm.idl:
 // module v<kContractVersion>), as another participant sees it in discovery.
 TEST(WireFormat, TypeNamesCarryTheContractVersion) {
   Observer observer;
@@ -132,7 +132,7 @@ TEST(WireFormat, TypeNamesCarryTheContractVersion) {
   EXPECT_EQ(readers.at(msg::kTopicGoal).type_name, "swarm::msg::v1::Goal");
 }
 
-// Issue 15: every writer and reader states data representation XCDR1, alone
+// Every writer and reader states data representation XCDR1, alone
 // (before: an empty list, left to each side's default). What Fast DDS 2.9.1
 // does with it was measured (docs/interop.md): it keeps the policy out of
 // discovery (a raw observer sees an empty list) and out of its matching (a

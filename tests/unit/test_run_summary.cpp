@@ -32,7 +32,7 @@ RunSummary example_summary() {
   return s;
 }
 
-// Issue 11: the scenario name was pasted between quotes unescaped, so a name
+// The scenario name was pasted between quotes unescaped, so a name
 // with a quote made summary.json unreadable (or added keys).
 TEST(RunSummaryJson, EscapesStringsAndStaysParseable) {
   const RunSummary s = example_summary();
@@ -56,7 +56,7 @@ TEST(RunSummaryJson, NumbersReadBackExactlyAndNonFiniteIsNull) {
   EXPECT_TRUE(nlohmann::json::parse(summary_json(RunSummary{}))["settled_at_s"].is_null()) << "never settled";
 }
 
-// One meaning for both paths (issue 11): settled, broken, settled again.
+// One meaning for both paths: settled, broken, settled again.
 // The first and the latest settle time are separate fields; "settled" is
 // the verdict at the end.
 TEST(RunSummaryJson, FirstAndLatestSettleTimesAreSeparate) {

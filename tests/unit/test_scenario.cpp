@@ -169,7 +169,7 @@ TEST(ParseScenario, BadInputsNameTheField) {
       {"not symmetric", kThree + "formation:\n  distances: [[0, 2, 2], [2, 0, 2], [2, 2.5, 0]]\n",
        "formation.distances"},
       {"triangle", kThree + "formation:\n  distances: [[0, 1, 3], [1, 0, 1], [3, 1, 0]]\n", "triangle inequality"},
-      // Issue 11: every triangle holds, but four points all 2 m apart need 3 dimensions.
+      // Every triangle holds, but four points all 2 m apart need 3 dimensions.
       {"not planar",
        kFour + "formation:\n  distances: [[0, 2, 2, 2], [2, 0, 2, 2], [2, 2, 0, 2], [2, 2, 2, 0]]\n",
        "need 3 dimensions"},
