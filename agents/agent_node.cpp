@@ -13,6 +13,10 @@
 
 namespace swarm {
 namespace {
+// A lockstep agent waits for the next state this long at a time, so that it
+// sees `stop` soon while no state comes.
+constexpr std::chrono::milliseconds kLockstepStopPoll{50};
+
 std::int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -50,10 +54,7 @@ AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, cons
       rate_hz_(options.rate_hz > 0 ? options.rate_hz : scenario.agent.rate_hz),
       input_timeout_s_(options.input_timeout_s > 0 ? options.input_timeout_s : scenario.agent.input_timeout_s) {
   mission_.revisions = MissionRevisions{};  // none received yet
-  const auto known = scenario_.vehicle_ids();
-  for (VehicleId id : options_.ids)
-    if (std::find(known.begin(), known.end(), id) == known.end())
-      throw std::invalid_argument("vehicle " + std::to_string(id) + " is not in scenario '" + scenario_.name + "'");
+  if (const std::string problem = scenario_.unknown_vehicle(options_.ids); !problem.empty()) throw std::invalid_argument(problem);
   participant_ = std::make_unique<dds::Participant>(dds_options);
   status_writer_ = std::make_unique<dds::Writer<msg::AgentStatus, msg::AgentStatusPubSubType>>(
       *participant_, msg::kTopicAgentStatus, msg::kQosStreamWriter);
@@ -71,7 +72,7 @@ AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, cons
         *participant_, msg::kTopicCommandBatch, msg::kQosStreamWriter, partitions);
     batch_.commands().reserve(agents_.size());
   }
-  mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, known, scenario_.world.limits,
+  mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, scenario_.vehicle_ids(), scenario_.world.limits,
                                                              [this] { state_cv_.notify_all(); });
   state_reader_ = std::make_unique<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>>(
       *participant_, msg::kTopicSwarmState, msg::kQosStreamReader,
@@ -173,7 +174,7 @@ void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<Vehi
     std::vector<msg::FormationEdge>& errors = st.formation_errors();
     errors.clear();
     for (const auto& e : r.forces.errors) {
-      if (errors.size() >= 64) break;
+      if (errors.size() >= msg::kFormationErrorsMax) break;
       msg::FormationEdge m;
       m.id_i(a.id);
       m.id_j(e.neighbour);
@@ -224,7 +225,7 @@ void AgentNode::publish_hold_status(Agent& a, const msg::SwarmState& last_state,
 void AgentNode::run_lockstep_step(const std::atomic<bool>& stop) {
   {
     std::unique_lock<std::mutex> lock(state_mutex_);
-    state_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return state_serial_ != handled_serial_ || stop.load(); });
+    state_cv_.wait_for(lock, kLockstepStopPoll, [&] { return state_serial_ != handled_serial_ || stop.load(); });
     if (state_serial_ == handled_serial_) return;
   }
   std::lock_guard<std::mutex> cycle(cycle_mutex_);

@@ -1,12 +1,9 @@
 // agent: formation control for one vehicle (or several with --ids) over DDS.
-#include <algorithm>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "agents/agent_node.hpp"
-#include "dds/shm_cleanup.hpp"
 #include "process/process_support.hpp"
 #include "process/realtime.hpp"
 
@@ -50,14 +47,10 @@ int main(int argc, char** argv) {
   name = options.ids.size() == 1 ? "agent-" + std::to_string(options.ids.front())
                                  : "agents-" + std::to_string(options.ids.front()) + "-" + std::to_string(options.ids.back());
   swarm::process::setup_logging(name, common.log_level);
-  swarm::dds::clean_stale_shared_memory_at_start();  // files of killed processes (dds/shm_cleanup.hpp)
   return swarm::process::run_guarded([&] {
     const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
-    const auto known = scenario.vehicle_ids();
-    for (const swarm::VehicleId vehicle : options.ids)
-      if (std::find(known.begin(), known.end(), vehicle) == known.end())
-        throw swarm::process::UsageError("vehicle " + std::to_string(vehicle) + " is not in scenario '" + scenario.name +
-                                         "' (its vehicles: " + fmt::format("{}", fmt::join(known, ", ")) + ")");
+    if (const std::string problem = scenario.unknown_vehicle(options.ids); !problem.empty())
+      throw swarm::process::UsageError(problem);
     // Before the participant: its threads inherit the policy and the affinity.
     if (const auto applied = swarm::process::apply_realtime(realtime); !applied.empty()) spdlog::info("real-time: {}", applied);
     const auto dds_options = swarm::process::participant_options(common, name);

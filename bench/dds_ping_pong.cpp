@@ -152,7 +152,7 @@ int ping(swarm::dds::Participant& participant, int vehicles, int count, int warm
     }
     if (k > warmup) rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
-  if (rtt_us.empty()) return 130;
+  if (rtt_us.empty()) return swarm::process::code(swarm::process::ExitCode::kInterrupted);
   const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
   const double cpu = cpu_seconds() - cpu0;
   const double sum = [&] { double s = 0; for (double x : rtt_us) s += x; return s; }();

@@ -13,6 +13,7 @@
 #include "core/inprocess_run.hpp"
 #include "core/link_faults.hpp"
 #include "core/scenario.hpp"
+#include "process/exit_code.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"inprocess_faults: fly a scenario in one process with latency and loss in simulated time (the model "
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     opt.command_faults = swarm::LinkFaultSpec::parse(command_faults);
   } catch (const std::invalid_argument& e) {
     std::cerr << "inprocess_faults: " << e.what() << "\n";
-    return 2;
+    return swarm::process::code(swarm::process::ExitCode::kUsage);
   }
   try {
     const swarm::Scenario sc = swarm::load_scenario(scenario_path);
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const swarm::ScenarioError& e) {
     std::cerr << "bad scenario: " << e.what() << "\n";
-    return 2;
+    return swarm::process::code(swarm::process::ExitCode::kUsage);
   } catch (const std::exception& e) {
     std::cerr << "inprocess_faults: " << e.what() << "\n";
     return 1;

@@ -394,7 +394,7 @@ def realtime_run(r):
     overruns = st.get("overruns_while_simulating", r.get("agent_overruns", 0)) if st else r.get("agent_overruns", 0)
     late_periods = st.get("late_periods", 0) or 0
     periods = st.get("periods", 0) or 0
-    # Late cycles (the issue's definition): the agents' overruns (a missed
+    # Late cycles: the agents' overruns (a missed
     # deadline, or with --sync state a watchdog cycle because no state came for
     # 1.5 periods) over all cycles; the simulator's late ticks separately; and,
     # as a stricter view, recorded loop periods longer than 1.5 x nominal.

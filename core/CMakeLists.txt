@@ -12,7 +12,7 @@ swarm_core_library(potential_field SOURCES potential_field.cpp)
 swarm_core_library(nested_saturation SOURCES nested_saturation.cpp)
 swarm_core_library(altitude_yaw SOURCES altitude_yaw.cpp)
 swarm_core_library(quadrotor_dynamics SOURCES quadrotor_dynamics.cpp)
-swarm_core_library(formation SOURCES formation.cpp formation_shapes.cpp slot_assignment.cpp formation_redeal.cpp formation_bending.cpp DEPS potential_field)
+swarm_core_library(formation SOURCES formation.cpp formation_shapes.cpp formation_realisability.cpp slot_assignment.cpp formation_redeal.cpp formation_bending.cpp DEPS potential_field)
 swarm_core_library(safety_filter SOURCES safety_filter.cpp DEPS potential_field nested_saturation)
 swarm_core_library(formation_controller SOURCES formation_controller.cpp
   DEPS safety_filter potential_field nested_saturation altitude_yaw quadrotor_dynamics formation)

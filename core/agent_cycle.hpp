@@ -6,14 +6,9 @@
 
 #include "core/formation_controller.hpp"
 #include "core/vehicle_mode.hpp"
+#include "core/vehicle_snapshot.hpp"
 
 namespace swarm {
-
-struct VehicleSnapshot {
-  VehicleId id = 0;
-  QuadState state;
-  VehicleMode mode = VehicleMode::kWaiting;
-};
 
 struct AgentCycleResult {
   QuadInput command;

@@ -6,25 +6,16 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "core/constants.hpp"
 #include "core/formation_shapes.hpp"
 #include "core/inprocess_run.hpp"
 
 namespace swarm {
 namespace {
 
-struct Circle {
-  Vec2 centre;
-  double radius;
-};
-
 double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 std::size_t pick(std::mt19937_64& rng, std::size_t lo, std::size_t hi) {
   return std::uniform_int_distribution<std::size_t>(lo, hi)(rng);
-}
-
-void emit_xy(YAML::Emitter& out, const Vec2& p) {
-  out << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value << p.x() << YAML::Key << "y" << YAML::Value
-      << p.y() << YAML::EndMap;
 }
 
 // Radius of the shape around its leader's point (its extent once formed).
@@ -32,6 +23,166 @@ double shape_extent(const std::string& shape, std::size_t n, double spacing) {
   double r = 0;
   for (const Vec2& p : shape_points(shape, n, spacing)) r = std::max(r, p.norm());
   return r;
+}
+
+// One timeline change of a mission.
+struct Change {
+  enum class Kind { kGoal, kFormation };
+  double at;          // sim s
+  Kind kind;
+  Vec2 goal;          // kGoal
+  std::string shape;  // kFormation
+};
+
+// What the seed draws beside MissionSpec's figures: the places and the timeline.
+struct MissionLayout {
+  std::vector<Vec2> starts;
+  Vec2 goal = Vec2::Zero();
+  std::vector<Obstacle> obstacles;
+  std::vector<Change> changes;  // in time order
+};
+
+// The draws below are made in this order for every seed (a seed's mission
+// is its sequence of draws): keep it, and keep each expression's form.
+
+// Starts: scattered on a pad around the origin, >= 1 m apart; returns the pad's side.
+double draw_starts(std::mt19937_64& rng, const MissionSpec& m, std::vector<Vec2>& starts) {
+  const double pad = m.spacing * std::ceil(std::sqrt(static_cast<double>(m.vehicles))) * 1.4;
+  while (starts.size() < m.vehicles) {
+    const Vec2 p(uniform(rng, -pad / 2, pad / 2), uniform(rng, -pad / 2, pad / 2));
+    if (std::all_of(starts.begin(), starts.end(), [&](const Vec2& q) { return (p - q).norm() >= 1.0; })) starts.push_back(p);
+  }
+  return pad;
+}
+
+// Obstacles across the path, clear of the starts, of the goal's formation
+// area and of each other. `dir`: from the pad towards the goal.
+void draw_obstacles(std::mt19937_64& rng, const CampaignRanges& ranges, const MissionSpec& m, double extent,
+                    const Vec2& dir, MissionLayout& layout) {
+  const std::size_t wanted = pick(rng, 0, ranges.max_obstacles);
+  const Vec2 side(-dir.y(), dir.x());
+  const Vec2& goal = layout.goal;
+  for (int attempt = 0; attempt < 200 && layout.obstacles.size() < wanted; ++attempt) {
+    Obstacle c;
+    c.center = goal * uniform(rng, 0.3, 0.7) + side * uniform(rng, -1.0, 1.0) * m.spacing;
+    c.radius = std::round(uniform(rng, 0.3, 1.0) * 100) / 100;
+    const bool clear_of_starts = std::all_of(layout.starts.begin(), layout.starts.end(),
+                                             [&](const Vec2& s) { return (s - c.center).norm() > c.radius + 1.0; });
+    const bool clear_of_goal = (goal - c.center).norm() > c.radius + extent + 2.0;
+    const bool clear_of_others = std::all_of(layout.obstacles.begin(), layout.obstacles.end(), [&](const Obstacle& o) {
+      return (o.center - c.center).norm() > o.radius + c.radius + 1.5;
+    });
+    if (!(clear_of_starts && clear_of_goal && clear_of_others)) continue;
+    c.id = static_cast<unsigned>(layout.obstacles.size() + 1);
+    layout.obstacles.push_back(c);
+  }
+}
+
+// Timeline: 0-2 goal changes, each clear of the obstacles, and maybe one formation change.
+void draw_changes(std::mt19937_64& rng, const CampaignRanges& ranges, double extent, MissionSpec& m,
+                  MissionLayout& layout) {
+  const auto& shapes = shape_names();
+  m.goal_changes = pick(rng, 0, ranges.max_goal_changes);
+  Vec2 last_goal = layout.goal;
+  for (std::size_t g = 0; g < m.goal_changes; ++g) {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const double a = uniform(rng, -kPi, kPi);
+      const Vec2 next = last_goal + uniform(rng, 6, 12) * Vec2(std::cos(a), std::sin(a));
+      const bool clear = std::all_of(layout.obstacles.begin(), layout.obstacles.end(), [&](const Obstacle& o) {
+        return (next - o.center).norm() > o.radius + extent + 2.0;
+      });
+      if (clear && next.norm() < 40) {
+        layout.changes.push_back({std::round(uniform(rng, 20, 80)), Change::Kind::kGoal, next, ""});
+        last_goal = next;
+        break;
+      }
+    }
+  }
+  m.goal_changes = layout.changes.size();
+  if (pick(rng, 0, 1) == 1) {
+    std::string next = m.shape;
+    while (next == m.shape) next = shapes[pick(rng, 0, shapes.size() - 1)];
+    layout.changes.push_back({std::round(uniform(rng, 30, 90)), Change::Kind::kFormation, Vec2::Zero(), next});
+    m.formation_change = true;
+  }
+  std::stable_sort(layout.changes.begin(), layout.changes.end(), [](const Change& a, const Change& b) { return a.at < b.at; });
+}
+
+// ------------------------------------------------------------ the YAML
+
+double mm(double v) { return std::round(v * 1000) / 1000; }
+
+void emit_xy(YAML::Emitter& out, const Vec2& p) {
+  out << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value << mm(p.x()) << YAML::Key << "y" << YAML::Value
+      << mm(p.y()) << YAML::EndMap;
+}
+
+void emit_formation(YAML::Emitter& out, const MissionSpec& m, const std::string& shape) {
+  out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << shape << YAML::Key << "leader"
+      << YAML::Value << 1 << YAML::Key << "shape" << YAML::Value << shape << YAML::Key << "spacing" << YAML::Value
+      << m.spacing << YAML::Key << "density" << YAML::Value << (m.dense ? "dense" : "sparse") << YAML::EndMap;
+}
+
+void emit_world_and_vehicles(YAML::Emitter& out, const std::vector<Vec2>& starts) {
+  out << YAML::Key << "world" << YAML::Value << YAML::BeginMap << YAML::Key << "limits" << YAML::Value << YAML::Flow
+      << YAML::BeginMap << YAML::Key << "x" << YAML::Value << YAML::Flow << std::vector<double>{-60, 60} << YAML::Key
+      << "y" << YAML::Value << YAML::Flow << std::vector<double>{-60, 60} << YAML::Key << "z" << YAML::Value
+      << YAML::Flow << std::vector<double>{0, 20} << YAML::EndMap << YAML::EndMap;
+  out << YAML::Key << "vehicles" << YAML::Value << YAML::BeginSeq;
+  for (std::size_t i = 0; i < starts.size(); ++i)
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << i + 1 << YAML::Key << "position"
+        << YAML::Value << YAML::Flow << std::vector<double>{mm(starts[i].x()), mm(starts[i].y()), 0.0} << YAML::EndMap;
+  out << YAML::EndSeq;
+}
+
+void emit_obstacles(YAML::Emitter& out, const std::vector<Obstacle>& obstacles) {
+  out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+  for (const Obstacle& o : obstacles)
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << o.id << YAML::Key << "x" << YAML::Value
+        << mm(o.center.x()) << YAML::Key << "y" << YAML::Value << mm(o.center.y()) << YAML::Key << "radius"
+        << YAML::Value << o.radius << YAML::EndMap;
+  out << YAML::EndSeq;
+}
+
+void emit_timeline(YAML::Emitter& out, const MissionSpec& m, const std::vector<Change>& changes) {
+  if (changes.empty()) return;
+  out << YAML::Key << "timeline" << YAML::Value << YAML::BeginSeq;
+  for (const Change& c : changes) {
+    out << YAML::BeginMap << YAML::Key << "at" << YAML::Value << c.at;
+    if (c.kind == Change::Kind::kGoal) {
+      out << YAML::Key << "goal" << YAML::Value;
+      emit_xy(out, c.goal);
+    } else {
+      out << YAML::Key << "formation" << YAML::Value;
+      emit_formation(out, m, c.shape);
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+}
+
+std::string mission_yaml(const MissionSpec& m, const MissionLayout& layout) {
+  YAML::Emitter out;
+  // Every number written is rounded to mm or a decimal step; 15 significant
+  // digits give back the same double and read as the value ("-4.263", not
+  // yaml-cpp's default 17 digits "-4.2629999999999999").
+  out.SetDoublePrecision(15);
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << "campaign_" + std::to_string(m.seed);
+  out << YAML::Key << "description" << YAML::Value
+      << "safety campaign mission, seed " + std::to_string(m.seed) + ": " + std::to_string(m.vehicles) + " vehicles, " +
+             (m.dense ? "dense " : "sparse ") + m.shape;
+  emit_world_and_vehicles(out, layout.starts);
+  out << YAML::Key << "formation" << YAML::Value;
+  emit_formation(out, m, m.shape);
+  out << YAML::Key << "goal" << YAML::Value;
+  emit_xy(out, layout.goal);
+  emit_obstacles(out, layout.obstacles);
+  emit_timeline(out, m, layout.changes);
+  out << YAML::Key << "run" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "duration_s" << YAML::Value
+      << m.duration_s << YAML::EndMap;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
 }
 
 }  // namespace
@@ -48,126 +199,18 @@ MissionSpec make_mission(std::uint64_t seed, const CampaignRanges& ranges) {
   m.spacing = std::round(uniform(rng, 1.5, 3.0) * 10) / 10;
   const double extent = shape_extent(m.shape, m.vehicles, m.spacing);
 
-  // Starts: scattered on a pad around the origin, >= 1 m apart.
-  const double pad = m.spacing * std::ceil(std::sqrt(static_cast<double>(m.vehicles))) * 1.4;
-  std::vector<Vec2> starts;
-  while (starts.size() < m.vehicles) {
-    const Vec2 p(uniform(rng, -pad / 2, pad / 2), uniform(rng, -pad / 2, pad / 2));
-    if (std::all_of(starts.begin(), starts.end(), [&](const Vec2& q) { return (p - q).norm() >= 1.0; })) starts.push_back(p);
-  }
+  MissionLayout layout;
+  const double pad = draw_starts(rng, m, layout.starts);
   // Goal: 10-16 m beyond the pad's edge in a random direction.
-  const double heading = uniform(rng, -M_PI, M_PI);
+  const double heading = uniform(rng, -kPi, kPi);
   const Vec2 dir(std::cos(heading), std::sin(heading));
-  Vec2 goal = (pad / 2 + uniform(rng, 10, 16)) * dir;
-
-  // Obstacles across the path, clear of the starts, of the goal's formation
-  // area and of each other.
-  std::vector<Circle> obstacles;
-  const std::size_t wanted = pick(rng, 0, ranges.max_obstacles);
-  const Vec2 side(-dir.y(), dir.x());
-  for (int attempt = 0; attempt < 200 && obstacles.size() < wanted; ++attempt) {
-    const Circle c{goal * uniform(rng, 0.3, 0.7) + side * uniform(rng, -1.0, 1.0) * m.spacing,
-                   std::round(uniform(rng, 0.3, 1.0) * 100) / 100};
-    const bool clear_of_starts = std::all_of(starts.begin(), starts.end(), [&](const Vec2& s) { return (s - c.centre).norm() > c.radius + 1.0; });
-    const bool clear_of_goal = (goal - c.centre).norm() > c.radius + extent + 2.0;
-    const bool clear_of_others = std::all_of(obstacles.begin(), obstacles.end(), [&](const Circle& o) {
-      return (o.centre - c.centre).norm() > o.radius + c.radius + 1.5;
-    });
-    if (clear_of_starts && clear_of_goal && clear_of_others) obstacles.push_back(c);
-  }
-  m.obstacles = obstacles.size();
-
-  // Timeline: 0-2 goal changes and maybe one formation change.
-  struct Change {
-    double at;
-    int kind;  // 0 goal, 1 formation
-    Vec2 goal;
-    std::string shape;
-  };
-  std::vector<Change> changes;
-  m.goal_changes = pick(rng, 0, ranges.max_goal_changes);
-  Vec2 last_goal = goal;
-  for (std::size_t g = 0; g < m.goal_changes; ++g) {
-    for (int attempt = 0; attempt < 100; ++attempt) {
-      const double a = uniform(rng, -M_PI, M_PI);
-      const Vec2 next = last_goal + uniform(rng, 6, 12) * Vec2(std::cos(a), std::sin(a));
-      const bool clear = std::all_of(obstacles.begin(), obstacles.end(), [&](const Circle& o) {
-        return (next - o.centre).norm() > o.radius + extent + 2.0;
-      });
-      if (clear && next.norm() < 40) {
-        changes.push_back({std::round(uniform(rng, 20, 80)), 0, next, ""});
-        last_goal = next;
-        break;
-      }
-    }
-  }
-  m.goal_changes = changes.size();
-  if (pick(rng, 0, 1) == 1) {
-    std::string next = m.shape;
-    while (next == m.shape) next = shapes[pick(rng, 0, shapes.size() - 1)];
-    changes.push_back({std::round(uniform(rng, 30, 90)), 1, Vec2::Zero(), next});
-    m.formation_change = true;
-  }
-  std::stable_sort(changes.begin(), changes.end(), [](const Change& a, const Change& b) { return a.at < b.at; });
-  m.last_change_s = changes.empty() ? 0.0 : changes.back().at;
+  layout.goal = (pad / 2 + uniform(rng, 10, 16)) * dir;
+  draw_obstacles(rng, ranges, m, extent, dir, layout);
+  m.obstacles = layout.obstacles.size();
+  draw_changes(rng, ranges, extent, m, layout);
+  m.last_change_s = layout.changes.empty() ? 0.0 : layout.changes.back().at;
   m.duration_s = m.last_change_s + 150.0 + 4.0 * static_cast<double>(m.vehicles);
-
-  YAML::Emitter out;
-  // Every number written is rounded to mm or a decimal step; 15 significant
-  // digits give back the same double and read as the value ("-4.263", not
-  // yaml-cpp's default 17 digits "-4.2629999999999999").
-  out.SetDoublePrecision(15);
-  out << YAML::BeginMap;
-  out << YAML::Key << "name" << YAML::Value << "campaign_" + std::to_string(seed);
-  out << YAML::Key << "description" << YAML::Value
-      << "safety campaign mission, seed " + std::to_string(seed) + ": " + std::to_string(m.vehicles) + " vehicles, " +
-             (m.dense ? "dense " : "sparse ") + m.shape;
-  out << YAML::Key << "world" << YAML::Value << YAML::BeginMap << YAML::Key << "limits" << YAML::Value << YAML::Flow
-      << YAML::BeginMap << YAML::Key << "x" << YAML::Value << YAML::Flow << std::vector<double>{-60, 60} << YAML::Key
-      << "y" << YAML::Value << YAML::Flow << std::vector<double>{-60, 60} << YAML::Key << "z" << YAML::Value
-      << YAML::Flow << std::vector<double>{0, 20} << YAML::EndMap << YAML::EndMap;
-  out << YAML::Key << "vehicles" << YAML::Value << YAML::BeginSeq;
-  for (std::size_t i = 0; i < starts.size(); ++i)
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << i + 1 << YAML::Key << "position"
-        << YAML::Value << YAML::Flow
-        << std::vector<double>{std::round(starts[i].x() * 1000) / 1000, std::round(starts[i].y() * 1000) / 1000, 0.0}
-        << YAML::EndMap;
-  out << YAML::EndSeq;
-  auto emit_formation = [&](const std::string& shape) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << shape << YAML::Key << "leader"
-        << YAML::Value << 1 << YAML::Key << "shape" << YAML::Value << shape << YAML::Key << "spacing" << YAML::Value
-        << m.spacing << YAML::Key << "density" << YAML::Value << (m.dense ? "dense" : "sparse") << YAML::EndMap;
-  };
-  out << YAML::Key << "formation" << YAML::Value;
-  emit_formation(m.shape);
-  out << YAML::Key << "goal" << YAML::Value;
-  emit_xy(out, Vec2(std::round(goal.x() * 1000) / 1000, std::round(goal.y() * 1000) / 1000));
-  out << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
-  for (std::size_t i = 0; i < obstacles.size(); ++i)
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << i + 1 << YAML::Key << "x" << YAML::Value
-        << std::round(obstacles[i].centre.x() * 1000) / 1000 << YAML::Key << "y" << YAML::Value
-        << std::round(obstacles[i].centre.y() * 1000) / 1000 << YAML::Key << "radius" << YAML::Value
-        << obstacles[i].radius << YAML::EndMap;
-  out << YAML::EndSeq;
-  if (!changes.empty()) {
-    out << YAML::Key << "timeline" << YAML::Value << YAML::BeginSeq;
-    for (const Change& c : changes) {
-      out << YAML::BeginMap << YAML::Key << "at" << YAML::Value << c.at;
-      if (c.kind == 0) {
-        out << YAML::Key << "goal" << YAML::Value;
-        emit_xy(out, Vec2(std::round(c.goal.x() * 1000) / 1000, std::round(c.goal.y() * 1000) / 1000));
-      } else {
-        out << YAML::Key << "formation" << YAML::Value;
-        emit_formation(c.shape);
-      }
-      out << YAML::EndMap;
-    }
-    out << YAML::EndSeq;
-  }
-  out << YAML::Key << "run" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "duration_s" << YAML::Value
-      << m.duration_s << YAML::EndMap;
-  out << YAML::EndMap;
-  m.yaml = std::string(out.c_str()) + "\n";
+  m.yaml = mission_yaml(m, layout);
   return m;
 }
 
@@ -181,7 +224,7 @@ MissionOutcome fly_mission(const MissionSpec& mission) {
   bool settled_now = false;
   double settled_since = -1;
   opt.on_tick = [&](double time, const FormationMetrics& metrics) {
-    if (time + 1e-9 < mission.last_change_s) return;  // judge the last mission only
+    if (time + kTimeEpsilon_s < mission.last_change_s) return;  // judge the last mission only
     settled_now = detector.update(time, metrics);
     if (!settled_now) settled_since = -1;
     else if (settled_since < 0) settled_since = detector.within_since;

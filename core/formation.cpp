@@ -1,5 +1,6 @@
 #include "core/formation.hpp"
 
+#include "core/formation_realisability.hpp"
 #include "core/formation_shapes.hpp"
 
 #include <algorithm>

@@ -99,7 +99,7 @@ LocalFormation local_formation(const Formation& formation, VehicleId self,
 // Structural problems with a formation, as human-readable messages naming the
 // problem; empty when valid. `known_vehicles` (if non-empty) must contain every member.
 // The distances must be realisable in the plane (check_planar_realisability,
-// core/formation_shapes.hpp, within kPlanarRealisabilityTolerance): the message
+// core/formation_realisability.hpp, within kPlanarRealisabilityTolerance): the message
 // then names the distance that cannot be met and why.
 std::vector<std::string> validate_formation(const Formation& formation,
                                             const std::vector<VehicleId>& known_vehicles = {});

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/constants.hpp"
+
 namespace swarm {
 
 FormationMetrics compute_metrics(const std::map<VehicleId, Eigen::Vector3d>& positions, const Formation& formation,
@@ -61,7 +63,7 @@ bool ConvergenceDetector::update(double time, const FormationMetrics& m) {
     return false;
   }
   if (std::isnan(within_since)) within_since = time;
-  return time - within_since >= hold - 1e-9;
+  return time - within_since >= hold - kTimeEpsilon_s;
 }
 
 }  // namespace swarm

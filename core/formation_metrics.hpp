@@ -36,8 +36,9 @@ struct FormationMetrics {
 FormationMetrics compute_metrics(const std::map<VehicleId, Eigen::Vector3d>& positions, const Formation& formation,
                                  const std::optional<Vec2>& goal, const std::vector<Obstacle>& obstacles);
 
-// Settle times as the issue defines them: the last time the max pair error
-// exceeded a threshold. Caller owns it and feeds every sample in time order.
+// Settle time at a threshold: the last time the max pair error exceeded it
+// (a formation that crosses the threshold again has not settled yet). Caller
+// owns it and feeds every sample in time order.
 struct SettleTracker {
   std::vector<double> thresholds{0.1, 0.05};  // m
   std::vector<double> last_exceeded;           // sim s; NaN: never exceeded

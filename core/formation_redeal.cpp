@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/constants.hpp"
 #include "core/formation_shapes.hpp"
 
 namespace swarm {
@@ -35,7 +36,7 @@ std::optional<Formation> RedealWatch::update(double time, const Formation& f,
     best_since_ = time;
     return std::nullopt;
   }
-  if (error < params_.min_error_m || time - best_since_ + 1e-9 < params_.stall_s) return std::nullopt;
+  if (error < params_.min_error_m || time - best_since_ + kTimeEpsilon_s < params_.stall_s) return std::nullopt;
   // Stalled: deal the points from here, if that is clearly better.
   Formation next = assign_to_positions(f, positions);
   const double next_error = max_pair_error(next, positions);

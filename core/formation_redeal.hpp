@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/constants.hpp"
 #include "core/formation.hpp"
 
 namespace swarm {
@@ -41,7 +42,7 @@ class RedealWatch {
   std::optional<Formation> update(double time, const Formation& formation,
                                   const std::vector<std::pair<VehicleId, Vec2>>& positions);
   // Whether update() would look at `time` (lets a keeper skip gathering positions in between).
-  bool due(double time) const { return params_.stall_s > 0.0 && time + 1e-9 >= next_check_; }
+  bool due(double time) const { return params_.stall_s > 0.0 && time + kTimeEpsilon_s >= next_check_; }
   int redeals() const { return redeals_; }
   int densified() const { return densified_; }
 

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "core/constants.hpp"
+
 namespace swarm {
 namespace {
 
@@ -273,7 +275,7 @@ AgentInput classify_agent_input(const StateView& view, std::uint64_t k, double p
   if (view.fresh) return AgentInput::kFresh;
   const double age_s = static_cast<double>(k - view.tick) * period_s;
   // The same slack as the world's command timeout, so 0.5 s at 100 Hz does not flip on rounding.
-  return age_s <= input_timeout_s + 1e-9 ? AgentInput::kStale : AgentInput::kTimedOut;
+  return age_s <= input_timeout_s + kTimeEpsilon_s ? AgentInput::kStale : AgentInput::kTimedOut;
 }
 
 // ---- SimulatedTimeFaults ----

@@ -14,6 +14,16 @@
 
 namespace swarm {
 
+// What a running swarm says of its world (swarm/world_info, published by
+// sim_world): what tools without the scenario file validate a mission change
+// against and show.
+struct WorldView {
+  std::string scenario;
+  std::vector<VehicleId> vehicles;
+  WorldLimits limits;
+  bool lockstep = false;
+};
+
 // A mission change: at a simulated time in a scenario's timeline, or injected
 // by the ground station (time unused).
 struct TimelineEvent {

@@ -4,11 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "core/constants.hpp"
+
 namespace swarm {
 namespace {
 
 constexpr double kTolerance = 1e-9;  // m/s: a constraint met to this is met
-constexpr double kPi = 3.14159265358979323846;
 
 double violation(const Vec2& u, const VelocityConstraint& c) { return c.bound - c.normal.dot(u); }
 

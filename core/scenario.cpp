@@ -301,6 +301,17 @@ std::vector<VehicleId> Scenario::vehicle_ids() const {
   return ids;
 }
 
+std::string Scenario::unknown_vehicle(const std::vector<VehicleId>& ids) const {
+  const auto known = vehicle_ids();
+  for (const VehicleId id : ids) {
+    if (std::find(known.begin(), known.end(), id) != known.end()) continue;
+    std::string list;
+    for (const VehicleId k : known) list += (list.empty() ? "" : ", ") + std::to_string(k);
+    return "vehicle " + std::to_string(id) + " is not in scenario '" + name + "' (its vehicles: " + list + ")";
+  }
+  return "";
+}
+
 Mission mission_from_scenario(const Scenario& s) {
   Mission m;
   m.formation = s.formation;
@@ -570,6 +581,35 @@ Formation parse_formation_change(const std::string& text, const std::vector<Vehi
   } catch (const YAML::Exception& e) {
     throw ScenarioError("formation: not valid YAML: " + e.msg);
   }
+  try {
+    return parse_formation(node, "formation", vehicles, &previous);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(std::string("formation: ") + e.what());
+  }
+}
+
+Formation apply_formation_change(const FormationChange& change, const std::vector<VehicleId>& vehicles,
+                                 const Formation& previous) {
+  YAML::Node node(YAML::NodeType::Map);
+  if (change.shape) node["shape"] = *change.shape;
+  if (change.spacing) node["spacing"] = *change.spacing;
+  if (change.density) node["density"] = *change.density;
+  if (change.distances) {
+    YAML::Node rows(YAML::NodeType::Sequence);
+    for (const auto& row : *change.distances) {
+      YAML::Node cells(YAML::NodeType::Sequence);
+      for (const double d : row) cells.push_back(d);
+      rows.push_back(cells);
+    }
+    node["distances"] = rows;
+  }
+  if (change.members) {
+    YAML::Node ids(YAML::NodeType::Sequence);
+    for (const VehicleId id : *change.members) ids.push_back(id);
+    node["members"] = ids;
+  }
+  if (change.leader) node["leader"] = *change.leader;
+  if (change.name) node["name"] = *change.name;
   try {
     return parse_formation(node, "formation", vehicles, &previous);
   } catch (const YAML::Exception& e) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/constants.hpp"
 #include "core/formation.hpp"
 #include "core/formation_controller.hpp"
 #include "core/formation_redeal.hpp"
@@ -53,10 +54,13 @@ struct Scenario {
   // The mission keeper's re-deal of a stalled shape (core/formation_redeal.hpp).
   RedealParams redeal;
   std::vector<VehicleId> vehicle_ids() const;
+  // "vehicle 9 is not in scenario 'x' (its vehicles: 1, 2, 3)" for the first
+  // of `ids` the scenario does not have; empty when it has them all.
+  std::string unknown_vehicle(const std::vector<VehicleId>& ids) const;
   // True once sim time t reached the timeline's last event (or there is
   // none): a formation settled before a scheduled mission change has not
   // flown the scenario yet, so "until settled" waits for this too.
-  bool timeline_done_at(double t) const { return timeline.empty() || t + 1e-9 >= timeline.back().time; }
+  bool timeline_done_at(double t) const { return timeline.empty() || t + kTimeEpsilon_s >= timeline.back().time; }
 };
 
 Scenario load_scenario(const std::string& path);
@@ -66,6 +70,21 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source 
 // e.g. "{shape: line, spacing: 2}"), applied on top of `previous` (members,
 // leader and gains carry over unless given). Throws ScenarioError.
 Formation parse_formation_change(const std::string& yaml_mapping, const std::vector<VehicleId>& vehicles,
+                                 const Formation& previous);
+
+// The same change given key by key (the ground station's injection commands):
+// each set value is the mapping's key of that name, with the same checks and
+// messages. Throws ScenarioError.
+struct FormationChange {
+  std::optional<std::string> shape;
+  std::optional<double> spacing;                            // m
+  std::optional<std::string> density;                       // auto, dense or sparse
+  std::optional<std::vector<std::vector<double>>> distances;  // m, over the members
+  std::optional<std::vector<VehicleId>> members;
+  std::optional<VehicleId> leader;
+  std::optional<std::string> name;
+};
+Formation apply_formation_change(const FormationChange& change, const std::vector<VehicleId>& vehicles,
                                  const Formation& previous);
 
 // The scenario's mission at t = 0 (revision 1 of each item).

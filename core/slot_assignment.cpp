@@ -7,10 +7,11 @@
 
 #include <Eigen/Geometry>
 
+#include "core/constants.hpp"
+
 namespace swarm {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kRotationSteps = 12;      // 30-degree grid (both mirror images) before the refinement
 constexpr int kRefinementRounds = 20;   // alternations; converges in 2-4 in practice
 

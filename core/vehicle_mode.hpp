@@ -8,7 +8,7 @@ namespace swarm {
 enum class VehicleMode {
   kWaiting,   // no command received yet: on the ground / holding its start
   kActive,    // flying its agent's latest command (zero-order hold)
-  kFailsafe,  // commands timed out: level hover, only avoided by the others
+  kFailsafe,  // commands timed out: the simulator brakes it to a hover; only avoided by the others
 };
 
 inline const char* to_string(VehicleMode mode) {

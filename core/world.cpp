@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/constants.hpp"
+
 namespace swarm {
 
 int WorldConfig::physics_steps_per_tick() const {
@@ -54,7 +56,7 @@ void update_modes(WorldState& w, const WorldConfig& c, std::vector<WorldEvent>& 
   for (SimVehicle& v : w.vehicles) {
     const bool has_command = v.last_command_time >= 0.0;
     // Small slack so "timeout = 0.5 s" at 100 Hz does not flip on rounding.
-    const bool fresh = has_command && (w.time - v.last_command_time) <= c.command_timeout_s + 1e-9;
+    const bool fresh = has_command && (w.time - v.last_command_time) <= c.command_timeout_s + kTimeEpsilon_s;
     if (v.mode != VehicleMode::kFailsafe && has_command && !fresh) {
       v.mode = VehicleMode::kFailsafe;
       v.hold_altitude = v.state.position.z();

@@ -69,6 +69,14 @@ enum class WorldEventKind {
   kGroundImpact,   // touched the ground descending faster than 0.5 m/s; distance = that speed
 };
 
+// What the run statistics count as a collision (summary.json and
+// sim_stats.json `collisions`): vehicles closer than the collision distance,
+// a vehicle inside an obstacle, a hard ground impact.
+constexpr bool is_collision(WorldEventKind kind) {
+  return kind == WorldEventKind::kCollisionVehicles || kind == WorldEventKind::kCollisionObstacle ||
+         kind == WorldEventKind::kGroundImpact;
+}
+
 struct WorldEvent {
   WorldEventKind kind;
   double time = 0;          // sim s

@@ -157,28 +157,24 @@ class Participant::Directory : public fdds::DomainParticipantListener {
   std::map<fdds::InstanceHandle_t, std::vector<std::string>> partitions_;
 };
 
-Participant::Participant(const ParticipantOptions& options) : options_(options) {
-  if (options_.domain_id < 0 || options_.domain_id > 232)
-    throw DdsError("DDS domain id " + std::to_string(options_.domain_id) + " is out of range 0..232");
-  if (options_.ros2_names && !options_.security_dir.empty())
-    throw DdsError("ROS 2 names and DDS Security do not go together: the permission documents grant the swarm/... topics");
-  load_profiles_once();
-  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
-  qos.name(options_.name);
-  auto& transport = qos.transport();
-  transport.use_builtin_transports = false;
-  auto& builtin = qos.wire_protocol().builtin;
+namespace {
 
-  Transport mode = options_.transport;
-  if (options_.faults.enabled() && mode == Transport::kLocal) {
-    // The fault layer wraps the UDP transport of kUdpLoopback.
-    mode = Transport::kUdpLoopback;
-  }
-  auto udp = std::make_shared<UDPv4TransportDescriptor>();
+// The transport a participant uses: the fault layer wraps the UDP transport
+// of kUdpLoopback, so kLocal with faults is that.
+Transport effective_transport(const ParticipantOptions& options) {
+  if (options.faults.enabled() && options.transport == Transport::kLocal) return Transport::kUdpLoopback;
+  return options.transport;
+}
+
+// The UDP transport and where discovery looks: loopback only unless kLan,
+// plus the given peers.
+void configure_udp(fdds::DomainParticipantQos& qos, UDPv4TransportDescriptor& udp, Transport mode,
+                   const ParticipantOptions& options) {
+  auto& builtin = qos.wire_protocol().builtin;
   if (mode != Transport::kLan) {
     // Loopback only, unicast discovery: nothing leaves 127.0.0.1.
-    udp->interfaceWhiteList.push_back("127.0.0.1");
-    udp->maxInitialPeersRange = kLoopbackPeerRange;
+    udp.interfaceWhiteList.push_back("127.0.0.1");
+    udp.maxInitialPeersRange = kLoopbackPeerRange;
     builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator("127.0.0.1"));
     qos.wire_protocol().default_unicast_locator_list.push_back(udp_locator("127.0.0.1"));
@@ -192,29 +188,50 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     // 127.0.0.1; 30 idle agent processes used ~0.09 core more than at 3 s.
     builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 500000000);
   }
-  if (mode == Transport::kLan && !options_.peers.empty()) udp->maxInitialPeersRange = kLanPeerRange;
-  for (const auto& peer : options_.peers) {
+  if (mode == Transport::kLan && !options.peers.empty()) udp.maxInitialPeersRange = kLanPeerRange;
+  for (const auto& peer : options.peers) {
     const std::string address = resolve_ipv4(peer);
     if (address.empty()) throw DdsError("peer '" + peer + "' is neither an IPv4 address nor a resolvable host name");
     builtin.initialPeersList.push_back(udp_locator(address));
   }
-  if (!options_.discovery_servers.empty()) {
-    if (mode != Transport::kLan) throw DdsError("--discovery-server needs --transport lan");
-    // Fast DDS 2.9 client: each server is known by locator and GUID prefix;
-    // `fastdds discovery -i N` uses the default prefix of id N.
-    builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
-    int server_id = 0;
-    for (const auto& text : options_.discovery_servers) {
-      const auto [address, port] = parse_server_address(text);
-      eprosima::fastdds::rtps::RemoteServerAttributes server;
-      eprosima::fastdds::rtps::get_server_client_default_guidPrefix(server_id++, server.guidPrefix);
-      server.metatrafficUnicastLocatorList.push_back(udp_locator(address, port));
-      builtin.discovery_config.m_DiscoveryServers.push_back(server);
-    }
+}
+
+void configure_discovery_servers(fdds::DomainParticipantQos& qos, Transport mode, const ParticipantOptions& options) {
+  if (options.discovery_servers.empty()) return;
+  if (mode != Transport::kLan) throw DdsError("--discovery-server needs --transport lan");
+  // Fast DDS 2.9 client: each server is known by locator and GUID prefix;
+  // `fastdds discovery -i N` uses the default prefix of id N.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  int server_id = 0;
+  for (const auto& text : options.discovery_servers) {
+    const auto [address, port] = parse_server_address(text);
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(server_id++, server.guidPrefix);
+    server.metatrafficUnicastLocatorList.push_back(udp_locator(address, port));
+    discovery.m_DiscoveryServers.push_back(server);
   }
-  if (options_.faults.enabled()) {
-    fault_stats_ = std::make_shared<FaultStats>();
-    transport.user_transports.push_back(make_fault_transport(options_.faults, udp, fault_stats_));
+}
+
+// Authentication, access control and crypto (dds/security.hpp). The files
+// are checked first: Fast DDS would only log a bad one and return no participant.
+void configure_security(fdds::DomainParticipantQos& qos, const ParticipantOptions& options) {
+  if (options.security_dir.empty()) return;
+  const Credentials credentials = check_credentials(options.security_dir);
+  for (const auto& [name, value] : security_properties(credentials.files))
+    qos.properties().properties().emplace_back(name, value);
+  spdlog::debug("dds: secured as '{}' ({})", credentials.subject, credentials.encrypted ? "encrypted" : "signed");
+}
+
+fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, Transport mode) {
+  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  qos.name(options.name);
+  qos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<UDPv4TransportDescriptor>();
+  configure_udp(qos, *udp, mode, options);
+  configure_discovery_servers(qos, mode, options);
+  if (options.faults.enabled()) {
+    qos.transport().user_transports.push_back(make_fault_transport(options.faults, udp));
   } else {
     // UDP only, in every mode: no shared-memory transport and no data
     // sharing (create_writer / create_reader). Both keep interprocess
@@ -226,18 +243,22 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     // /dev/shm is often not shared while the host id is, and Fast DDS then
     // uses the dead shared-memory path only. Over loopback UDP lockstep runs
     // as fast as with data sharing (docs/performance.md, "Transports").
-    transport.user_transports.push_back(udp);
+    qos.transport().user_transports.push_back(udp);
   }
+  configure_security(qos, options);
+  return qos;
+}
 
-  if (!options_.security_dir.empty()) {
-    // Authentication, access control and crypto (dds/security.hpp). The files
-    // are checked first: Fast DDS would only log a bad one and return no participant.
-    const Credentials credentials = check_credentials(options_.security_dir);
-    for (const auto& [name, value] : security_properties(credentials.files))
-      qos.properties().properties().emplace_back(name, value);
-    spdlog::debug("dds: secured as '{}' ({})", credentials.subject, credentials.encrypted ? "encrypted" : "signed");
-  }
+}  // namespace
 
+Participant::Participant(const ParticipantOptions& options) : options_(options) {
+  if (options_.domain_id < 0 || options_.domain_id > 232)
+    throw DdsError("DDS domain id " + std::to_string(options_.domain_id) + " is out of range 0..232");
+  if (options_.ros2_names && !options_.security_dir.empty())
+    throw DdsError("ROS 2 names and DDS Security do not go together: the permission documents grant the swarm/... topics");
+  load_profiles_once();
+  const Transport mode = effective_transport(options_);
+  const fdds::DomainParticipantQos qos = participant_qos(options_, mode);
   directory_ = std::make_unique<Directory>();
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(options_.domain_id), qos, directory_.get(), fdds::StatusMask::none());

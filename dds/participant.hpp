@@ -131,7 +131,6 @@ class Participant {
   void delete_reader(fdds::DataReader* reader);
 
   const ParticipantOptions& options() const { return options_; }
-  const FaultStats* fault_stats() const { return fault_stats_.get(); }
   bool secured() const { return !options_.security_dir.empty(); }
   fdds::DomainParticipant* raw() { return participant_; }
   // The publishers of the partitions writers were created in (tests change their QoS).
@@ -151,7 +150,6 @@ class Participant {
   fdds::Subscriber* subscriber_for(const std::string& partition);
 
   ParticipantOptions options_;
-  std::shared_ptr<FaultStats> fault_stats_;
   std::unique_ptr<Directory> directory_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
@@ -197,7 +195,6 @@ class Writer : public fdds::DataWriterListener {
       return false;
     }
   }
-  std::uint64_t write_failures() const { return write_failures_.load(); }
   int matched() const { return matched_.load(); }
   // Reliable writers: block until every matched reader acknowledged, or timeout.
   bool wait_for_acknowledgments(double timeout_s) {
@@ -211,7 +208,7 @@ class Writer : public fdds::DataWriterListener {
   Participant& participant_;
   fdds::DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
-  std::atomic<std::uint64_t> write_failures_{0};
+  std::atomic<std::uint64_t> write_failures_{0};  // only the first is logged
 };
 
 // A DataReader of T calling `on_sample` for every valid sample, on a Fast DDS
@@ -238,10 +235,6 @@ class Reader : public fdds::DataReaderListener {
   Reader& operator=(const Reader&) = delete;
 
   int matched() const { return matched_.load(); }
-  // Writers whose liveliness (QoS) holds; -1 until the first liveliness report.
-  int alive_writers() const { return alive_.load(); }
-  // Matched, and not known to have lost liveliness (a killed process).
-  bool has_live_writer() const { return matched_.load() > 0 && alive_.load() != 0; }
 
   // A sample SafePubSubType refused (malformed payload) is the default T. Fast
   // DDS 2.9.1 does not return it from take_next_sample; should a version hand
@@ -250,8 +243,8 @@ class Reader : public fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
     for (;;) {
-      // A malformed or torn sample (e.g. a data-sharing buffer reused under
-      // us) makes fastcdr throw out of take: count it as refused and go on,
+      // A malformed sample (bytes from a peer that are not this type, or cut
+      // short) makes fastcdr throw out of take: count it as refused and go on,
       // rather than let the exception end the process on a DDS thread.
       try {
         if (reader->take_next_sample(&sample_, &info) != ReturnCode::RETCODE_OK) break;
@@ -275,7 +268,6 @@ class Reader : public fdds::DataReaderListener {
       }
     }
   }
-  std::uint64_t callback_failures() const { return callback_failures_.load(); }
   // Malformed samples dropped (see on_data_available).
   std::uint64_t refused() const { return refused_count_.load(); }
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
@@ -284,7 +276,6 @@ class Reader : public fdds::DataReaderListener {
       on_writer_(status.last_publication_handle, status.current_count_change > 0);
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) override {
-    alive_.store(status.alive_count);
     if (on_liveliness_) on_liveliness_(status.alive_count);
     if (on_writer_ && (status.alive_count_change != 0 || status.not_alive_count_change != 0))
       on_writer_(status.last_publication_handle, status.alive_count_change > 0);
@@ -299,9 +290,8 @@ class Reader : public fdds::DataReaderListener {
   T sample_;  // reused: only the listener thread touches it
   const T refused_{};  // what SafePubSubType leaves in sample_ for a malformed payload
   std::atomic<std::uint64_t> refused_count_{0};
-  std::atomic<std::uint64_t> callback_failures_{0};
+  std::atomic<std::uint64_t> callback_failures_{0};  // only the first is logged
   std::atomic<int> matched_{0};
-  std::atomic<int> alive_{-1};
 };
 
 // Wall clock in ns (CLOCK_REALTIME), for message stamps.

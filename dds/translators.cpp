@@ -72,7 +72,7 @@ QuadInput from_msg(const msg::ControlCommand& c) { return {c.thrust(), c.tau_the
 msg::Formation to_msg(const Formation& f, std::uint64_t revision) {
   msg::Formation m;
   m.revision(revision);
-  m.name(f.name.substr(0, 64));
+  m.name(f.name.substr(0, msg::kFormationNameMax));
   m.member_ids(f.members);
   m.leader_id(f.leader);
   std::vector<msg::FormationEdge> edges;
@@ -156,6 +156,34 @@ msg::WorldEvent to_msg(const WorldEvent& e) {
   m.other_id(e.other);
   m.distance(e.distance);
   return m;
+}
+
+std::optional<WorldEventKind> from_msg(msg::WorldEventKind k) {
+  switch (k) {
+    case msg::EVENT_COLLISION_VEHICLES: return WorldEventKind::kCollisionVehicles;
+    case msg::EVENT_COLLISION_OBSTACLE: return WorldEventKind::kCollisionObstacle;
+    case msg::EVENT_FAILSAFE_ENTER: return WorldEventKind::kFailsafeEnter;
+    case msg::EVENT_FAILSAFE_EXIT: return WorldEventKind::kFailsafeExit;
+    case msg::EVENT_OUT_OF_BOUNDS: return WorldEventKind::kOutOfBounds;
+    case msg::EVENT_GROUND_IMPACT: return WorldEventKind::kGroundImpact;
+    case msg::EVENT_AGENT_LOST:
+    case msg::EVENT_AGENT_JOINED: return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+const char* world_event_kind(msg::WorldEventKind k) {
+  switch (k) {
+    case msg::EVENT_COLLISION_VEHICLES: return "collision_vehicles";
+    case msg::EVENT_COLLISION_OBSTACLE: return "collision_obstacle";
+    case msg::EVENT_FAILSAFE_ENTER: return "failsafe_enter";
+    case msg::EVENT_FAILSAFE_EXIT: return "failsafe_exit";
+    case msg::EVENT_AGENT_LOST: return "agent_lost";
+    case msg::EVENT_AGENT_JOINED: return "agent_joined";
+    case msg::EVENT_OUT_OF_BOUNDS: return "out_of_bounds";
+    case msg::EVENT_GROUND_IMPACT: return "ground_impact";
+  }
+  return "unknown";
 }
 
 std::string describe(const msg::WorldEvent& e) {

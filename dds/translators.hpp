@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/agent_cycle.hpp"
 #include "core/formation.hpp"
-#include "core/scenario.hpp"
+#include "core/mission.hpp"
+#include "core/vehicle_snapshot.hpp"
 #include "core/world.hpp"
 #include "swarm_msgs/swarm.h"
 
@@ -40,6 +40,12 @@ std::vector<Obstacle> from_msg(const msg::ObstacleSet& set);
 
 msg::WorldEvent to_msg(const WorldEvent& event);
 std::string describe(const msg::WorldEvent& event);
+// The world's kind of an event; nullopt for the kinds only the simulator's
+// node reports (agent lost / joined).
+std::optional<WorldEventKind> from_msg(msg::WorldEventKind kind);
+// "collision_vehicles", "failsafe_enter", ...: the kind column of events.csv
+// and of the dashboard's event list.
+const char* world_event_kind(msg::WorldEventKind kind);
 
 // Validation of incoming mission samples: problems (empty when acceptable).
 std::vector<std::string> check_sample(const msg::Goal& goal, const WorldLimits& limits,

@@ -189,9 +189,10 @@ NMARKS=$(wc -l < "$TMP/mission_changes")
 # --- (a) trajectories --------------------------------------------------------
 # traj.dat: one block per vehicle (sorted by id), "x y" rows, blocks split by two blank lines.
 # ends.dat: order id x0 y0 xf yf.
-plot_trajectories() {
+# trajectory_data: states_sorted, traj.dat, ends.dat, traj_range; fails (warned) when there is nothing to draw.
+trajectory_data() {
   if [ "$(data_rows "$RUN_DIR/states.csv")" -eq 0 ]; then
-    warn "states.csv has no rows: skipping trajectories.png"; return
+    warn "states.csv has no rows: skipping trajectories.png"; return 1
   fi
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
                      if (!("t" in c) || !("id" in c) || !("x" in c) || !("y" in c)) { print "plot_run: states.csv lacks t/id/x/y columns" > "/dev/stderr"; exit 3 }
@@ -199,7 +200,7 @@ plot_trajectories() {
            NF > 1 && $c["x"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ && $c["y"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ {
              print $c["id"], $c["t"], $c["x"], $c["y"] }' "$RUN_DIR/states.csv" \
     | sort -s -k1,1n -k2,2g > "$TMP/states_sorted" || die "cannot use $RUN_DIR/states.csv"
-  [ -s "$TMP/states_sorted" ] || { warn "states.csv has no numeric x/y rows: skipping trajectories.png"; return; }
+  [ -s "$TMP/states_sorted" ] || { warn "states.csv has no numeric x/y rows: skipping trajectories.png"; return 1; }
   awk -v maxp="$MAX_POINTS" -v traj="$TMP/traj.dat" -v ends="$TMP/ends.dat" -v range="$TMP/traj_range" '
     function finish() {
       if (kept != last) print last > traj
@@ -222,8 +223,10 @@ plot_trajectories() {
     }
     END { if (started) finish(); print xmin, xmax, ymin, ymax > range }
   ' "$TMP/states_sorted" "$TMP/states_sorted"
+}
 
-  # Plot range: paths, goals and obstacle discs, padded; equal scale via "size ratio -1".
+# Plot range (XMIN XMAX YMIN YMAX): paths, goals and obstacle discs, padded; equal scale via "size ratio -1".
+trajectory_range() {
   read -r XMIN XMAX YMIN YMAX < "$TMP/traj_range"
   read -r XMIN XMAX YMIN YMAX < <(awk -v a="$XMIN" -v b="$XMAX" -v c="$YMIN" -v d="$YMAX" '
     FILENAME ~ /goals.dat$/ { x = $2; y = $3; if (x < a) a = x; if (x > b) b = x; if (y < c) c = y; if (y > d) d = y; next }
@@ -231,8 +234,11 @@ plot_trajectories() {
     END { s = (b - a > d - c) ? b - a : d - c; p = 0.06 * s; if (p < 0.3) p = 0.3
           printf "%.6g %.6g %.6g %.6g\n", a - p, b + p, c - p, d + p }
   ' "$TMP/goals.dat" "$TMP/obst_final.dat" "$TMP/obst_prev.dat")
+}
 
-  # collisions.dat: x y of each collision event's vehicle at the event time (events.csv is optional).
+# collisions.dat: x y of each collision event's vehicle at the event time (events.csv is optional); NCOLL of them.
+# edges.dat: dotted lines between the final positions of the errors.csv pairs (small swarms only).
+collisions_and_edges() {
   : > "$TMP/collisions.dat"
   if [ -f "$RUN_DIR/events.csv" ] && [ "$(data_rows "$RUN_DIR/events.csv")" -gt 0 ]; then
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
@@ -244,15 +250,16 @@ plot_trajectories() {
          END { for (i = 1; i <= n; i++) if (best[i] >= 0) print bx[i], by[i] }' "$TMP/events" "$TMP/states_sorted" > "$TMP/collisions.dat"
   fi
   NCOLL=$(wc -l < "$TMP/collisions.dat")
-
-  # Final formation: dotted lines between the final positions of the errors.csv pairs (small swarms only).
   head -1 "$RUN_DIR/errors.csv" | tr ',' '\n' | awk -F_ '/^e_[0-9]+_[0-9]+$/ { print $2, $3 }' > "$TMP/pairs"
   : > "$TMP/edges.dat"
   if [ "$(wc -l < "$TMP/pairs")" -le 15 ]; then
     awk 'NR == FNR { x[$2] = $5; y[$2] = $6; next } ($1 in x) && ($2 in x) { print x[$1], y[$1]; print x[$2], y[$2]; print "" }' \
       "$TMP/ends.dat" "$TMP/pairs" > "$TMP/edges.dat"
   fi
+}
 
+# trajectories.gp from the data files above.
+trajectories_script() {
   {
     echo "$TERMINAL"
     echo "set output 'trajectories.png'"
@@ -296,6 +303,13 @@ plot_trajectories() {
     [ -s "$TMP/obst_prev.dat" ] && printf ", \\\\\n  keyentry with boxes %s dt 2 title 'obstacle (earlier)'" "$PREV_FILL"
     echo
   } > "$TMP/trajectories.gp"
+}
+
+plot_trajectories() {
+  trajectory_data || return 0
+  trajectory_range
+  collisions_and_edges
+  trajectories_script
   run_gnuplot trajectories || FAILED=1
 }
 plot_trajectories

@@ -8,7 +8,7 @@
 # Targets:
 #   fuzz_scenario       parse_scenario on arbitrary bytes (fuzz_scenario.cpp)
 #   fuzz_samples        CDR payloads through SafePubSubType + dds::check_sample (fuzz_samples.cpp)
-#   fuzz_dashboard_requests  the dashboard's POST bodies through injection_words (fuzz_dashboard_requests.cpp)
+#   fuzz_dashboard_requests  the dashboard's POST bodies through request_from_json and injection_event (fuzz_dashboard_requests.cpp)
 #   make_sample_corpus  writes fuzz/corpus/samples/ (not instrumented)
 # The core and dds sources are compiled again here with the sanitizers; the
 # list mirrors core/CMakeLists.txt and dds/CMakeLists.txt (only what the two
@@ -68,7 +68,7 @@ foreach(target fuzz_scenario fuzz_samples fuzz_dashboard_requests)
 endforeach()
 target_link_libraries(fuzz_scenario PRIVATE fuzz_core)
 target_link_libraries(fuzz_samples PRIVATE fuzz_msgs)
-target_sources(fuzz_dashboard_requests PRIVATE ${SWARM_ROOT}/ground_station/dashboard_model.cpp)
+target_sources(fuzz_dashboard_requests PRIVATE ${SWARM_ROOT}/ground_station/dashboard_model.cpp ${SWARM_ROOT}/ground_station/injection.cpp)
 target_link_libraries(fuzz_dashboard_requests PRIVATE fuzz_core nlohmann_json::nlohmann_json)
 
 add_executable(make_sample_corpus make_sample_corpus.cpp ${GEN_SOURCES})

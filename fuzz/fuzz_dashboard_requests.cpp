@@ -1,11 +1,11 @@
 // libFuzzer target: the dashboard's request bodies (POST /api/<item>).
 //
-// Contract under test (ground_station/dashboard_model.hpp): injection_words
-// either returns the words of a CLI injection command or throws
-// std::invalid_argument with a message. Anything else -- another exception
-// type, a crash, a sanitizer report, a hang -- is a finding. The first byte
-// picks the item, the rest is the body. Accepted words must be a command
-// followed by flag/value pairs ("--x" "5"), as parse_injection reads them.
+// Contract under test (ground_station/injection.hpp): request_from_json
+// either returns a request of the item's verb, with only fields of that verb,
+// or throws std::invalid_argument with a message; injection_event then
+// returns the change or throws std::invalid_argument. Anything else --
+// another exception type, a crash, a sanitizer report, a hang -- is a
+// finding. The first byte picks the item, the rest is the body.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "ground_station/dashboard_model.hpp"
+#include "ground_station/injection.hpp"
 
 namespace {
 
@@ -44,12 +44,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string item = items[data[0] % 5];
   const std::string body(reinterpret_cast<const char*>(data + 1), size - 1);
   try {
-    const auto words = swarm::injection_words(item, body, current);
-    if (words.empty() || words[0] != item) finding("words do not start with the item", item);
-    std::size_t first_flag = item == "obstacle" ? 2 : 1;
-    if (words.size() < first_flag || (words.size() - first_flag) % 2 != 0) finding("flags without values", body);
-    for (std::size_t i = first_flag; i < words.size(); i += 2)
-      if (words[i].rfind("--", 0) != 0) finding("a value where a flag belongs", words[i]);
+    const swarm::InjectionRequest request = swarm::request_from_json(item, body, current);
+    if (request.verb != item) finding("a request of another verb", item);
+    const swarm::InjectionVerb* verb = swarm::find_injection_verb(item);
+    for (const auto& [name, value] : request.fields) {
+      bool known = false;
+      for (const auto& f : verb->fields) known = known || f.name == name;
+      if (!known) finding("a field the verb does not have", name);
+    }
+    swarm::injection_event(request, current);
   } catch (const std::invalid_argument& e) {
     if (std::string(e.what()).empty()) finding("refused without a message", body);
   }

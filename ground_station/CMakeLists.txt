@@ -10,9 +10,19 @@ target_include_directories(dashboard_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(dashboard_model PUBLIC swarm::formation_metrics swarm::agent_cycle swarm::mission
   PRIVATE nlohmann_json::nlohmann_json swarm::warnings)
 
-add_library(ground_station_node STATIC ground_station_node.cpp mission_client.cpp)
+add_library(ground_station_node STATIC ground_station_node.cpp)
 target_include_directories(ground_station_node PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ground_station_node PUBLIC swarm::dds run_recorder PRIVATE swarm::warnings)
+target_link_libraries(ground_station_node PUBLIC swarm::dds swarm::scenario run_recorder PRIVATE swarm::warnings)
+
+# The injection commands' one table (verbs, fields; words and JSON -> the change), DDS-free.
+add_library(injection STATIC injection.cpp)
+target_include_directories(injection PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(injection PUBLIC swarm::mission PRIVATE swarm::scenario nlohmann_json::nlohmann_json swarm::warnings)
+
+# The mission injection (CLI, console, dashboard): reads the running world, validates, publishes.
+add_library(mission_client STATIC mission_client.cpp)
+target_include_directories(mission_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mission_client PUBLIC swarm::dds injection PRIVATE swarm::warnings)
 
 # The dashboard's page (web/), embedded into the executable as a generated header.
 set(SWARM_WEB_FILES index.html dashboard.js dashboard.css)
@@ -31,8 +41,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # Debian libcpp-httplib-dev
 add_library(dashboard_server STATIC dashboard_server.cpp ${SWARM_WEB_HEADER})
 target_include_directories(dashboard_server PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(dashboard_server PUBLIC ground_station_node dashboard_model
+target_link_libraries(dashboard_server PUBLIC mission_client dashboard_model
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json swarm::warnings)
 
 add_executable(ground_station main.cpp)
-target_link_libraries(ground_station PRIVATE ground_station_node dashboard_server swarm::process swarm::warnings)
+target_link_libraries(ground_station PRIVATE ground_station_node mission_client dashboard_server swarm::process swarm::warnings)

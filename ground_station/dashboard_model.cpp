@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/constants.hpp"
 #include "core/vehicle_mode.hpp"
 
 namespace swarm {
@@ -59,9 +60,10 @@ json mission_summary(const Mission& m) {
 DashboardModel::DashboardModel(double settle_tolerance, std::size_t max_events)
     : settle_tolerance_(settle_tolerance), max_events_(max_events) {}
 
-void DashboardModel::set_world(const DashboardWorld& world) {
+void DashboardModel::set_world(const WorldView& world) {
   std::lock_guard<std::mutex> lock(mutex_);
   world_ = world;
+  world_known_ = true;
 }
 
 void DashboardModel::set_controls(bool enabled, const std::string& reason) {
@@ -98,8 +100,8 @@ void DashboardModel::on_state(double sim_time, std::uint64_t tick, bool lockstep
   std::lock_guard<std::mutex> lock(mutex_);
   metrics_ = compute_metrics(positions, mission_.formation, mission_.goal, mission_.obstacles);
   // A restarted simulator starts its time again: so does the history.
-  if (!history_.empty() && sim_time + 1e-9 < history_.back().t) history_.clear();
-  if (history_.empty() || sim_time >= history_.back().t + kHistoryStep_s - 1e-9) {
+  if (!history_.empty() && sim_time + kTimeEpsilon_s < history_.back().t) history_.clear();
+  if (history_.empty() || sim_time >= history_.back().t + kHistoryStep_s - kTimeEpsilon_s) {
     history_.push_back({sim_time, metrics_.max_error, metrics_.rms_error, metrics_.min_separation});
     if (history_.size() > kHistoryPoints) history_.pop_front();
   }
@@ -159,7 +161,7 @@ std::string DashboardModel::state_json(double wall_s) const {
                       {"failsafe_hold", h.failsafe_hold}, {"age", num(wall_s - h.received_wall_s, 1e3)}});
   }
   json out = {{"scenario", world_.scenario},
-              {"world_known", world_.known},
+              {"world_known", world_known_},
               {"limits", limits_json(world_.limits)},
               {"connected", have_state_ && wall_s - state_wall_s_ < 2.0},
               {"time", have_state_ ? json(num(sim_time_, 1e6)) : json(nullptr)},
@@ -207,135 +209,6 @@ std::string DashboardModel::history_json() const {
     sep.push_back(num(h.min_separation));
   }
   return json{{"time", t}, {"max", max}, {"rms", rms}, {"min_separation", sep}, {"settle_tolerance", settle_tolerance_}}.dump(-1, ' ', false, json::error_handler_t::replace);
-}
-
-namespace {
-
-// A JSON number as the text parse_injection reads back to the same double
-// (nlohmann prints the shortest round-trip form). Anything else is refused.
-std::string number_text(const json& body, const std::string& key) {
-  const json& v = body.at(key);
-  if (!v.is_number()) throw std::invalid_argument("\"" + key + "\" must be a number, not " + std::string(v.type_name()));
-  if (v.is_number_float() && !std::isfinite(v.get<double>())) throw std::invalid_argument("\"" + key + "\" must be finite");
-  return v.dump(-1, ' ', false, json::error_handler_t::replace);
-}
-
-std::string whole_text(const json& body, const std::string& key) {
-  const json& v = body.at(key);
-  if (!v.is_number_integer() || v.get<std::int64_t>() < 1 || v.get<std::int64_t>() >= 1000000000)
-    throw std::invalid_argument("\"" + key + "\" must be a whole number >= 1");
-  return v.dump(-1, ' ', false, json::error_handler_t::replace);
-}
-
-std::string string_text(const json& body, const std::string& key) {
-  const json& v = body.at(key);
-  if (!v.is_string()) throw std::invalid_argument("\"" + key + "\" must be a string");
-  return v.get<std::string>();
-}
-
-void only_fields(const json& body, std::initializer_list<const char*> allowed) {
-  for (const auto& [key, value] : body.items()) {
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || key == a;
-    if (!ok) {
-      std::string list;
-      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
-      throw std::invalid_argument("unknown field \"" + key + "\" (allowed: " + list + ")");
-    }
-  }
-}
-
-void required(const json& body, std::initializer_list<const char*> fields) {
-  for (const char* f : fields)
-    if (!body.contains(f)) throw std::invalid_argument(std::string("\"") + f + "\" is required");
-}
-
-// "--key value" for each present field, converted by `convert`.
-template <typename Convert>
-void flag(std::vector<std::string>& words, const json& body, const char* key, Convert convert) {
-  if (!body.contains(key)) return;
-  words.push_back(std::string("--") + key);
-  words.push_back(convert(body, key));
-}
-
-}  // namespace
-
-std::vector<std::string> injection_words(const std::string& item, const std::string& body_text, const Mission& current) {
-  json body;
-  try {
-    body = json::parse(body_text.empty() ? std::string("{}") : body_text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e999
-    throw std::invalid_argument(std::string("the body is not JSON (") + e.what() + ")");
-  }
-  if (!body.is_object()) throw std::invalid_argument("the body must be a JSON object");
-  std::vector<std::string> words{item};
-  if (item == "goal") {
-    only_fields(body, {"x", "y"});
-    required(body, {"x", "y"});
-    flag(words, body, "x", number_text);
-    flag(words, body, "y", number_text);
-  } else if (item == "clear-goal") {
-    only_fields(body, {});
-  } else if (item == "obstacle") {
-    only_fields(body, {"action", "id", "x", "y", "radius"});
-    required(body, {"action"});
-    const std::string action = string_text(body, "action");
-    if (action != "add" && action != "move" && action != "remove")
-      throw std::invalid_argument("\"action\" must be \"add\", \"move\" or \"remove\"");
-    words.push_back(action);
-    if (action == "remove") {
-      only_fields(body, {"action", "id"});
-      required(body, {"id"});
-    } else {
-      required(body, {"x", "y", "radius"});
-      if (action == "move") required(body, {"id"});
-    }
-    if (body.contains("id")) {
-      flag(words, body, "id", whole_text);
-    } else {
-      unsigned next = 1;
-      for (const auto& o : current.obstacles) next = std::max(next, o.id + 1);
-      words.push_back("--id");
-      words.push_back(std::to_string(next));
-    }
-    flag(words, body, "x", number_text);
-    flag(words, body, "y", number_text);
-    flag(words, body, "radius", number_text);
-  } else if (item == "leader") {
-    only_fields(body, {"id"});
-    required(body, {"id"});
-    flag(words, body, "id", whole_text);
-  } else if (item == "formation") {
-    only_fields(body, {"shape", "spacing", "density", "distances", "members", "leader", "name"});
-    if (!body.contains("shape") && !body.contains("distances")) throw std::invalid_argument("\"shape\" or \"distances\" is required");
-    flag(words, body, "shape", string_text);
-    flag(words, body, "spacing", number_text);
-    flag(words, body, "density", string_text);
-    flag(words, body, "name", string_text);
-    flag(words, body, "leader", whole_text);
-    flag(words, body, "members", [](const json& b, const std::string& key) {
-      const json& v = b.at(key);
-      if (!v.is_array() || v.empty()) throw std::invalid_argument("\"members\" must be a non-empty array of vehicle ids");
-      std::string text;
-      for (std::size_t i = 0; i < v.size(); ++i) text += (i ? "," : "") + whole_text(json{{"members", v[i]}}, "members");
-      return text;
-    });
-    flag(words, body, "distances", [](const json& b, const std::string& key) {
-      // Rows of JSON numbers: the same text as the CLI's '[[0,2,2],...]';
-      // its shape and values are checked by parse_formation_change.
-      const json& v = b.at(key);
-      if (!v.is_array()) throw std::invalid_argument("\"distances\" must be an array of rows of numbers");
-      for (const auto& row : v) {
-        if (!row.is_array()) throw std::invalid_argument("\"distances\" must be an array of rows of numbers");
-        for (const auto& cell : row)
-          if (!cell.is_number()) throw std::invalid_argument("\"distances\" must be an array of rows of numbers");
-      }
-      return v.dump(-1, ' ', false, json::error_handler_t::replace);
-    });
-  } else {
-    throw std::invalid_argument("unknown item '" + item + "'");
-  }
-  return words;
 }
 
 std::string error_json(const std::string& message, const std::vector<std::string>& problems) {

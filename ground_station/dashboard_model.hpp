@@ -2,9 +2,10 @@
 // What `ground_station serve` shows, DDS-free: the latest swarm state with
 // its formation metrics, a history of the error curves, each agent's health,
 // the event list and the mission, turned into the JSON of the HTTP API
-// (docs/dashboard.md), and the parsing of the API's request bodies into the
-// words of the CLI's injection commands (parse_injection), so a change from
-// the page is checked exactly as `ground_station goal ...` checks it.
+// (docs/dashboard.md). The API's request bodies are read by
+// request_from_json (ground_station/injection.hpp), the table the CLI reads
+// too, so a change from the page is checked exactly as `ground_station goal
+// ...` checks it.
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -32,12 +33,6 @@ struct AgentHealth {
   double received_wall_s = 0;   // when it arrived (the model's wall clock, s)
 };
 
-struct DashboardWorld {
-  std::string scenario;
-  WorldLimits limits;
-  bool known = false;           // swarm/world_info received
-};
-
 class DashboardModel {
  public:
   // settle_tolerance: m, the line drawn on the error plot (scenario run.settle_tolerance_m).
@@ -45,7 +40,7 @@ class DashboardModel {
 
   // All inputs take `wall_s`, a monotonic wall clock in seconds, so that the
   // model needs no clock of its own (and tests drive it).
-  void set_world(const DashboardWorld& world);
+  void set_world(const WorldView& world);  // swarm/world_info received
   void set_controls(bool enabled, const std::string& reason);
   // A new mission (any revision changed): logged as an event with its revisions.
   void set_mission(const Mission& mission, double wall_s);
@@ -80,7 +75,8 @@ class DashboardModel {
   mutable std::mutex mutex_;
   double settle_tolerance_;
   std::size_t max_events_;
-  DashboardWorld world_;
+  WorldView world_;
+  bool world_known_ = false;
   bool controls_enabled_ = false;
   std::string controls_reason_ = "no swarm found yet";
   Mission mission_;
@@ -96,14 +92,6 @@ class DashboardModel {
   std::deque<Event> events_;
   std::uint64_t next_seq_ = 1;
 };
-
-// The body of POST /api/<item> (item: goal, clear-goal, obstacle, formation,
-// leader) as the words of the CLI command parse_injection takes, e.g.
-// {"x": 5, "y": -1} -> goal --x 5 --y -1. Strict: a JSON object, known fields
-// only, numbers as JSON numbers, whole numbers where an id is meant. For
-// "obstacle" with "action": "add" and no "id", the next free id of `current`.
-// Throws std::invalid_argument with a message (the API answers 400 with it).
-std::vector<std::string> injection_words(const std::string& item, const std::string& body, const Mission& current);
 
 // {"error": message, "problems": [...]} for a 4xx/5xx answer.
 std::string error_json(const std::string& message, const std::vector<std::string>& problems = {});

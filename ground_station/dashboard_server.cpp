@@ -16,8 +16,9 @@
 #include "dds/translators.hpp"
 #include "ground_station/dashboard_assets.hpp"  // generated from ground_station/web/ (CMakeLists.txt)
 #include "ground_station/dashboard_model.hpp"
-#include "ground_station/ground_station_node.hpp"
+#include "ground_station/injection.hpp"
 #include "ground_station/mission_client.hpp"
+#include "process/exit_code.hpp"
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
@@ -80,7 +81,7 @@ class DashboardFeed {
       events.swap(events_);
     }
     const double now = wall_seconds();
-    for (const auto& e : events) model.add_event(e.sim_time(), world_event_kind(e.kind()), dds::describe(e), now);
+    for (const auto& e : events) model.add_event(e.sim_time(), dds::world_event_kind(e.kind()), dds::describe(e), now);
     for (const auto& [id, h] : statuses) model.on_status(id, h);
     if (state)
       model.on_state(state->sim_time(), state->tick(), state->lockstep(), state->real_time_factor(), dds::snapshots_from_msg(*state), now);
@@ -102,24 +103,25 @@ void reply(httplib::Response& res, int status, const std::string& body) {
   res.set_content(body, "application/json");
 }
 
-// 25 states a second to each open page (the issue asks for >= 20).
+// 25 states a second to each open page: smooth motion needs >= 20.
 constexpr std::chrono::milliseconds kStreamPeriod{40};
+// The model takes in what arrived at 50 Hz (DashboardFeed).
+constexpr std::chrono::milliseconds kFeedPeriod{20};
+// HTTP worker threads: each open page holds one (/api/stream).
+constexpr int kWorkerThreads = 16;
+constexpr std::size_t kMaxPayloadBytes = 1024 * 1024;
+// Every reader's acknowledgement of a change (the CLI waits
+// MissionClient::kAckTimeout_s): a page waits anyway, and a loaded machine
+// (measured: load average 26 on 2 cores) can take longer than 3 s.
+constexpr double kPageAckTimeout_s = 10.0;
+// How long, and how often, to look for our own change in our own listener.
+constexpr std::chrono::seconds kOwnRevisionWait{2};
+constexpr std::chrono::milliseconds kOwnRevisionPoll{5};
 
 bool is_loopback(const std::string& address) { return address.rfind("127.", 0) == 0 || address == "::1" || address == "localhost"; }
 
-}  // namespace
-
-int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptions& options, const std::atomic<bool>& stop) {
-  // Read-only when the credentials grant no mission writer (the observer's).
-  MissionClient client(dds_options, true);
-  DashboardFeed feed(client);
-  DashboardModel model(options.settle_tolerance);
-  std::mutex inject_mutex;  // one change at a time: each builds on the revision before it
-
-  httplib::Server server;
-  server.new_task_queue = [] { return new httplib::ThreadPool(16); };  // open pages hold one each (/api/stream)
-  server.set_payload_max_length(1024 * 1024);  // beyond this httplib answers 413 itself
-  server.set_keep_alive_max_count(1000);       // a polling page keeps its connection
+// The page's files, from ground_station/web/ (embedded).
+void add_asset_routes(httplib::Server& server) {
   for (const auto& asset : web::kAssets) {
     const std::string body(asset.data, asset.size);
     const std::string type = asset.content_type;
@@ -131,10 +133,14 @@ int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptio
     if (path == "/index.html")
       server.Get(path, [body, type](const httplib::Request&, httplib::Response& res) { res.set_content(body, type.c_str()); });
   }
+}
+
+// GET /api/...: what the model holds.
+void add_read_routes(httplib::Server& server, DashboardModel& model, const std::atomic<bool>& stop) {
   server.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.state_json(wall_seconds())); });
   // Server-Sent Events: the state pushed every kStreamPeriod, so the page's
   // rate does not depend on a request's round trip. Each open stream holds
-  // one of the server's worker threads (16, below).
+  // one of the server's worker threads (kWorkerThreads).
   server.Get("/api/stream", [&](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     // On absolute deadlines: the time spent building and writing the state
@@ -167,48 +173,55 @@ int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptio
     }
     reply(res, 200, model.events_json(since));
   });
-  for (const std::string item : {"goal", "clear-goal", "obstacle", "formation", "leader"}) {
-    server.Post("/api/" + item, [&, item](const httplib::Request& req, httplib::Response& res) {
-      if (req.body.size() > options.max_body_bytes)
-        return reply(res, 400, error_json("the body is larger than " + std::to_string(options.max_body_bytes) + " bytes"));
-      // A page of another site can POST text/plain without asking; JSON needs
-      // a CORS preflight, which this server never grants.
-      if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
-        return reply(res, 400, error_json("the Content-Type must be application/json"));
-      if (!client.read_only_reason().empty()) return reply(res, 403, error_json(client.read_only_reason()));
-      if (!client.known_world())
-        return reply(res, 503, error_json("no running swarm found on DDS domain " + std::to_string(dds_options.domain_id) + " yet"));
-      std::lock_guard<std::mutex> lock(inject_mutex);
-      TimelineEvent event;
-      std::vector<std::string> words;
-      try {
-        const Mission current = client.mission();
-        words = injection_words(item, req.body, current);
-        event = parse_injection(words, current);  // the CLI's parser: same messages
-      } catch (const std::invalid_argument& e) {
-        return reply(res, 400, error_json(e.what()));
-      }
-      const auto before = client.mission().revisions;
-      // 10 s for every reader's acknowledgement (the CLI waits 3 s): a page
-      // waits anyway, and a loaded machine (measured: load average 26 on 2
-      // cores) can take longer than 3 s.
-      const auto problems = client.inject(event, 10.0);
-      const double t = model.sim_time();
-      if (!problems.empty()) {
-        model.add_event(t, "rejected", describe(event) + ": " + problems.front(), wall_seconds());
-        return reply(res, 400, error_json("rejected: " + problems.front() + " (the swarm keeps its mission)", problems));
-      }
-      // Our own sample reaches our own listener: wait for it so that the
-      // answer (and the next state) already carries the new revision.
-      const auto until = Clock::now() + std::chrono::seconds(2);
-      while (client.mission().revisions == before && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      const Mission now = client.mission();
-      model.set_mission(now, wall_seconds());
-      nlohmann::json answer = {{"applied", describe(event)},
-                               {"revisions", {{"formation", now.revisions.formation}, {"goal", now.revisions.goal}, {"obstacles", now.revisions.obstacles}}}};
-      reply(res, 200, answer.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
-    });
+}
+
+// What POST /api/<verb> shares: the client, the model, one change at a time
+// (each builds on the revision before it).
+struct Injector {
+  MissionClient& client;
+  DashboardModel& model;
+  const ServeOptions& options;
+  int domain_id;
+  std::mutex mutex;
+};
+
+void inject(Injector& in, const std::string& verb, const httplib::Request& req, httplib::Response& res) {
+  if (req.body.size() > in.options.max_body_bytes)
+    return reply(res, 400, error_json("the body is larger than " + std::to_string(in.options.max_body_bytes) + " bytes"));
+  // A page of another site can POST text/plain without asking; JSON needs
+  // a CORS preflight, which this server never grants.
+  if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
+    return reply(res, 400, error_json("the Content-Type must be application/json"));
+  if (!in.client.read_only_reason().empty()) return reply(res, 403, error_json(in.client.read_only_reason()));
+  if (!in.client.known_world())
+    return reply(res, 503, error_json("no running swarm found on DDS domain " + std::to_string(in.domain_id) + " yet"));
+  std::lock_guard<std::mutex> lock(in.mutex);
+  TimelineEvent event;
+  try {
+    const Mission current = in.client.mission();
+    event = injection_event(request_from_json(verb, req.body, current), current);  // as the CLI: same checks and messages
+  } catch (const std::invalid_argument& e) {
+    return reply(res, 400, error_json(e.what()));
   }
+  const auto before = in.client.mission().revisions;
+  const auto problems = in.client.inject(event, kPageAckTimeout_s);
+  if (!problems.empty()) {
+    in.model.add_event(in.model.sim_time(), "rejected", describe(event) + ": " + problems.front(), wall_seconds());
+    return reply(res, 400, error_json("rejected: " + problems.front() + " (the swarm keeps its mission)", problems));
+  }
+  // Our own sample reaches our own listener: wait for it so that the
+  // answer (and the next state) already carries the new revision.
+  const auto until = Clock::now() + kOwnRevisionWait;
+  while (in.client.mission().revisions == before && Clock::now() < until) std::this_thread::sleep_for(kOwnRevisionPoll);
+  const Mission now = in.client.mission();
+  in.model.set_mission(now, wall_seconds());
+  nlohmann::json answer = {{"applied", describe(event)},
+                           {"revisions", {{"formation", now.revisions.formation}, {"goal", now.revisions.goal}, {"obstacles", now.revisions.obstacles}}}};
+  reply(res, 200, answer.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+// Errors as JSON: an unknown page or API, a too large body, an exception of a handler.
+void set_error_handlers(httplib::Server& server) {
   server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
     const std::string message = res.status == 404 ? "no such page or API" : res.status == 413 ? "the body is too large" : "HTTP error";
@@ -225,18 +238,62 @@ int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptio
     spdlog::error("HTTP handler: {}", what);
     reply(res, 500, error_json(what));
   });
+}
 
-  int port = options.port;
-  if (port == 0) {
-    port = server.bind_to_any_port(options.bind);
-    if (port < 0) port = -1;
-  } else if (!server.bind_to_port(options.bind, port)) {
-    port = -1;
+// The port bound (options.port, or any free one for 0); -1 if none could be.
+int bind_port(httplib::Server& server, const ServeOptions& options) {
+  if (options.port == 0) {
+    const int port = server.bind_to_any_port(options.bind);
+    return port < 0 ? -1 : port;
   }
+  return server.bind_to_port(options.bind, options.port) ? options.port : -1;
+}
+
+// Until `stop`: the world, the mission and what the feed received into the model.
+void feed_until_stopped(MissionClient& client, DashboardFeed& feed, DashboardModel& model, const std::atomic<bool>& stop) {
+  bool had_world = false;
+  while (!stop.load()) {
+    if (const auto world = client.known_world()) {
+      if (!had_world) spdlog::info("found the swarm '{}' ({} vehicles)", world->scenario, world->vehicles.size());
+      had_world = true;
+      model.set_world(*world);
+    }
+    const Mission mission = client.mission();
+    if (mission.revisions.complete()) model.set_mission(mission, wall_seconds());
+    feed.feed(model);
+    if (!client.read_only_reason().empty()) model.set_controls(false, client.read_only_reason());
+    else if (!had_world) model.set_controls(false, "no running swarm found yet");
+    else model.set_controls(true, "");
+    std::this_thread::sleep_for(kFeedPeriod);
+  }
+}
+
+}  // namespace
+
+int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptions& options, const std::atomic<bool>& stop) {
+  // Read-only when the credentials grant no mission writer (the observer's).
+  MissionClient client(dds_options, true);
+  DashboardFeed feed(client);
+  DashboardModel model(options.settle_tolerance);
+  Injector injector{client, model, options, dds_options.domain_id, {}};
+
+  httplib::Server server;
+  server.new_task_queue = [] { return new httplib::ThreadPool(kWorkerThreads); };  // open pages hold one each (/api/stream)
+  server.set_payload_max_length(kMaxPayloadBytes);  // beyond this httplib answers 413 itself
+  server.set_keep_alive_max_count(1000);       // a polling page keeps its connection
+  add_asset_routes(server);
+  add_read_routes(server, model, stop);
+  for (const InjectionVerb& verb : injection_verbs()) {
+    const std::string name = verb.name;
+    server.Post("/api/" + name, [&injector, name](const httplib::Request& req, httplib::Response& res) { inject(injector, name, req, res); });
+  }
+  set_error_handlers(server);
+
+  const int port = bind_port(server, options);
   if (port < 0) {
     std::cerr << "ground_station: cannot listen on " << options.bind << ":" << options.port
               << " (address in use, or not an address of this machine)\n";
-    return 2;
+    return process::code(process::ExitCode::kUsage);
   }
   if (!is_loopback(options.bind))
     std::cerr << "ground_station: WARNING: serving on " << options.bind
@@ -245,22 +302,7 @@ int serve_dashboard(const dds::ParticipantOptions& dds_options, const ServeOptio
   const std::string host = options.bind == "0.0.0.0" ? "127.0.0.1" : options.bind;
   std::cout << "dashboard: http://" << (host.find(':') != std::string::npos ? "[" + host + "]" : host) << ":" << port << "/" << std::endl;
   spdlog::info("serving the dashboard on {}:{} (DDS domain {})", options.bind, port, dds_options.domain_id);
-
-  bool had_world = false;
-  while (!stop.load()) {
-    if (const auto world = client.known_world()) {
-      if (!had_world) spdlog::info("found the swarm '{}' ({} vehicles)", world->scenario, world->vehicles.size());
-      had_world = true;
-      model.set_world({world->scenario, world->limits, true});
-    }
-    const Mission mission = client.mission();
-    if (mission.revisions.complete()) model.set_mission(mission, wall_seconds());
-    feed.feed(model);
-    if (!client.read_only_reason().empty()) model.set_controls(false, client.read_only_reason());
-    else if (!had_world) model.set_controls(false, "no running swarm found yet");
-    else model.set_controls(true, "");
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  feed_until_stopped(client, feed, model, stop);
   server.stop();
   http.join();
   spdlog::info("dashboard stopped");

@@ -12,13 +12,27 @@
 
 #include <spdlog/spdlog.h>
 
+#include "core/constants.hpp"
 #include "dds/translators.hpp"
+#include "process/exit_code.hpp"
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using process::code;
+
+// --publish-mission auto: how long to look for a running swarm's mission
+// writers (the simulator keeps the mission), how often, and then how long to
+// wait for their samples.
+constexpr std::chrono::seconds kMissionWriterWait{2};
+constexpr std::chrono::milliseconds kMissionWriterPoll{10};
+constexpr double kRunningMissionWait_s = 5.0;
+// The recorder's loop sleeps this long when nothing arrived (the samples wait
+// in the readers' queues meanwhile).
+constexpr std::chrono::milliseconds kIdlePoll{2};
+using process::ExitCode;
 
 std::string default_run_dir(const std::string& base, const std::string& scenario) {
   const std::time_t now = std::time(nullptr);
@@ -28,20 +42,6 @@ std::string default_run_dir(const std::string& base, const std::string& scenario
 }
 
 }  // namespace
-
-const char* world_event_kind(msg::WorldEventKind k) {
-  switch (k) {
-    case msg::EVENT_COLLISION_VEHICLES: return "collision_vehicles";
-    case msg::EVENT_COLLISION_OBSTACLE: return "collision_obstacle";
-    case msg::EVENT_FAILSAFE_ENTER: return "failsafe_enter";
-    case msg::EVENT_FAILSAFE_EXIT: return "failsafe_exit";
-    case msg::EVENT_AGENT_LOST: return "agent_lost";
-    case msg::EVENT_AGENT_JOINED: return "agent_joined";
-    case msg::EVENT_OUT_OF_BOUNDS: return "out_of_bounds";
-    case msg::EVENT_GROUND_IMPACT: return "ground_impact";
-  }
-  return "unknown";
-}
 
 GroundStationNode::GroundStationNode(const Scenario& scenario, const dds::ParticipantOptions& dds_options)
     : scenario_(scenario) {
@@ -105,7 +105,7 @@ struct GroundStationNode::Recording {
   double next_slow_note = 0;                                   // sim s: next live line about a slow simulator
   double last_time = 0;                                        // sim s of the latest state
   Clock::time_point last_state_wall = Clock::now();            // idle timeout counts from here
-  int exit_code = 0;
+  int exit_code = code(ExitCode::kOk);
   bool done = false;
   std::deque<msg::SwarmState> states;                          // this pass's samples
   std::deque<msg::AgentStatus> statuses;
@@ -118,10 +118,10 @@ void GroundStationNode::adopt_or_publish_mission(const RecordOptions& opt, const
   if (opt.publish_mission == "auto") {
     // A running swarm shows up as matched mission writers (the simulator
     // keeps the mission); then its transient-local samples follow.
-    const auto until = Clock::now() + std::chrono::seconds(2);
+    const auto until = Clock::now() + kMissionWriterWait;
     while (Clock::now() < until && mission_listener_->writers_matched() == 0 && !stop.load())
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    seen = mission_listener_->wait_for({1, 1, 1}, mission_listener_->writers_matched() > 0 ? 5.0 : 0.0);
+      std::this_thread::sleep_for(kMissionWriterPoll);
+    seen = mission_listener_->wait_for({1, 1, 1}, mission_listener_->writers_matched() > 0 ? kRunningMissionWait_s : 0.0);
   }
   if (!seen || opt.publish_mission == "always") {
     Mission m = mission_from_scenario(scenario_);
@@ -172,10 +172,9 @@ void GroundStationNode::handle_mission(Recording& run) {
 
 void GroundStationNode::handle_events(Recording& run) {
   for (const auto& e : run.events) {
-    run.recorder.record_event(e.sim_time(), world_event_kind(e.kind()), e.vehicle_id(), e.other_id(), e.distance(),
+    run.recorder.record_event(e.sim_time(), dds::world_event_kind(e.kind()), e.vehicle_id(), e.other_id(), e.distance(),
                               dds::describe(e));
-    if (e.kind() == msg::EVENT_COLLISION_VEHICLES || e.kind() == msg::EVENT_COLLISION_OBSTACLE ||
-        e.kind() == msg::EVENT_GROUND_IMPACT) {
+    if (const auto kind = dds::from_msg(e.kind()); kind && is_collision(*kind)) {
       ++run.summary.collisions;
       spdlog::error("t={:.2f} {}", e.sim_time(), dds::describe(e));
     } else if (e.kind() == msg::EVENT_FAILSAFE_ENTER) {
@@ -232,7 +231,7 @@ void GroundStationNode::handle_states(Recording& run) {
     summary.final_goal = mission.goal;
     summary.end_time = run.last_time = s.sim_time();
     summary.final_positions.assign(positions.begin(), positions.end());
-    if (!opt.quiet && s.sim_time() + 1e-9 >= run.next_live) {
+    if (!opt.quiet && s.sim_time() + kTimeEpsilon_s >= run.next_live) {
       run.next_live = s.sim_time() + opt.live_interval_s;
       std::cout << fmt::format("t={:7.2f} s  max pair error {:7.4f} m  rms {:7.4f} m  goal error {:7.4f} m  min sep {:6.3f} m",
                                s.sim_time(), m.max_error, m.rms_error, m.goal_error, m.min_separation)
@@ -243,9 +242,9 @@ void GroundStationNode::handle_states(Recording& run) {
       run.done = true;
       break;
     }
-    if (opt.duration_s > 0 && s.sim_time() >= opt.duration_s - 1e-9) {
+    if (opt.duration_s > 0 && s.sim_time() >= opt.duration_s - kTimeEpsilon_s) {
       summary.end_reason = "duration reached";
-      if (opt.until_settled) run.exit_code = 3;
+      if (opt.until_settled) run.exit_code = code(ExitCode::kNotSettled);
       run.done = true;
       break;
     }
@@ -287,7 +286,7 @@ void GroundStationNode::check_idle_timeout(Recording& run) {
   if (timeout <= 0 || std::chrono::duration<double>(Clock::now() - run.last_state_wall).count() <= timeout) return;
   run.summary.end_reason = fmt::format("no states for {} s", timeout);
   if (run.summary.state_samples == 0) spdlog::warn("no swarm state received in {} s: is sim_world running on this domain?", timeout);
-  run.exit_code = run.options.until_settled ? 3 : 0;
+  run.exit_code = code(run.options.until_settled ? ExitCode::kNotSettled : ExitCode::kOk);
   run.done = true;
 }
 
@@ -324,7 +323,7 @@ int GroundStationNode::record(const RecordOptions& opt, const std::atomic<bool>&
     run.recorder.flush_if_due(run.summary);
     if (run.done) break;
     check_idle_timeout(run);
-    if (!arrived) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (!arrived) std::this_thread::sleep_for(kIdlePoll);
   }
   RunSummary& summary = run.summary;
   if (summary.start_time < 0) summary.start_time = 0;
@@ -333,7 +332,7 @@ int GroundStationNode::record(const RecordOptions& opt, const std::atomic<bool>&
     // Lockstep promises every tick: metrics from a record with holes are not
     // that run's, so say so in the exit code, not only in summary.json.
     spdlog::error("lockstep record incomplete: {} ticks missing after the first one received", summary.state_ticks_missed);
-    run.exit_code = kExitIncompleteRecord;
+    run.exit_code = code(ExitCode::kIncompleteRecord);
   }
   run.recorder.flush(summary);
   run.recorder.write_summary(summary, true);

@@ -21,12 +21,6 @@
 
 namespace swarm {
 
-// "collision_vehicles", "failsafe_enter", ...: the kind column of events.csv.
-const char* world_event_kind(msg::WorldEventKind kind);
-
-// ground_station record's exit code for a lockstep run whose record has holes.
-constexpr int kExitIncompleteRecord = 5;
-
 struct RecordOptions {
   std::string run_dir;            // exact directory; empty: <out_base>/<scenario>-<date>-<time>
   std::string out_base = "runs";
@@ -45,7 +39,7 @@ class GroundStationNode {
 
   // Record until the end condition or `stop`. Exit code: 0 ok (settled when
   // --until-settled), 3 duration reached without settling, 5 a lockstep record
-  // with missing ticks after the first one received (kExitIncompleteRecord), 1 error.
+  // with missing ticks after the first one received (process::ExitCode::kIncompleteRecord), 1 error.
   int record(const RecordOptions& options, const std::atomic<bool>& stop);
 
  private:

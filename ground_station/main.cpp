@@ -1,12 +1,11 @@
 // ground_station: records a flying swarm and changes its mission at runtime.
-#include <array>
+#include <deque>
 #include <iostream>
 #include <map>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "dds/shm_cleanup.hpp"
 #include "ground_station/dashboard_server.hpp"
 #include "ground_station/ground_station_node.hpp"
 #include "ground_station/mission_client.hpp"
@@ -113,12 +112,13 @@ int run_console(const swarm::dds::ParticipantOptions& dds, double wait_s) {
   return code(ExitCode::kOk);
 }
 
-// One injection subcommand: its flags are CLI11 options (so --help lists them)
-// taken as text; parse_injection, shared with the console, parses them strictly.
+// One injection subcommand (ground_station/injection.hpp's table): its fields
+// are CLI11 options (so --help lists them) taken as text; parse_injection,
+// shared with the console, parses them strictly.
 struct InjectionCommand {
   CLI::App* app = nullptr;
-  std::string action;                         // obstacle: add | move | remove
-  std::map<std::string, std::string> values;  // flag name (without --) -> text given
+  std::string action;                         // a verb with actions (obstacle): add | move | remove
+  std::map<std::string, std::string> values;  // field name (without --) -> text given
 
   // The words parse_injection takes: "obstacle add --id 2 --x 1 ...".
   std::vector<std::string> words() const {
@@ -133,34 +133,21 @@ struct InjectionCommand {
   }
 };
 
-void add_flag(InjectionCommand& command, const std::string& flag, const std::string& help) {
-  command.app->add_option("--" + flag, command.values[flag], help);
-}
-
-// CLI11 keeps references into `commands`: it must outlive the parse, unmoved.
-void add_injection_commands(CLI::App& app, std::array<InjectionCommand, 5>& commands) {
-  commands[0].app = app.add_subcommand("goal", "set the goal (the formation's centroid target)");
-  add_flag(commands[0], "x", "goal x, m (world frame)");
-  add_flag(commands[0], "y", "goal y, m");
-  commands[1].app = app.add_subcommand("clear-goal", "remove the goal (the formation holds where it is)");
-  commands[2].app = app.add_subcommand("obstacle", "add, move or remove an obstacle (a vertical cylinder)");
-  commands[2].app->add_option("action", commands[2].action, "add | move | remove")
-      ->required()->check(CLI::IsMember({"add", "move", "remove"}));
-  add_flag(commands[2], "id", "obstacle id, a whole number >= 1");
-  add_flag(commands[2], "x", "centre x, m (add, move)");
-  add_flag(commands[2], "y", "centre y, m (add, move)");
-  add_flag(commands[2], "radius", "radius, m > 0 (add, move)");
-  commands[3].app = app.add_subcommand("formation", "change the formation: a named shape or a distance matrix");
-  add_flag(commands[3], "shape", "line, delta, grid, ring, wedge or hexagon");
-  add_flag(commands[3], "spacing", "shape spacing, m");
-  add_flag(commands[3], "density", "auto, dense or sparse (which pairs are constrained)");
-  add_flag(commands[3], "distances", "desired distances, m, as a matrix: '[[0,2,2],[2,0,2],[2,2,0]]'");
-  add_flag(commands[3], "members", "vehicle ids of the formation, e.g. 1,2,3 (default: the current members)");
-  add_flag(commands[3], "leader", "leader vehicle id (default: the current leader)");
-  add_flag(commands[3], "name", "a name for the new formation (shown in logs and the run directory)");
-  commands[4].app = app.add_subcommand("leader", "change the leader (the vehicle the goal force acts on)");
-  add_flag(commands[4], "id", "the new leader's vehicle id");
-  for (auto& command : commands) command.app->fallthrough();  // --domain etc. may follow the command
+// One subcommand per verb of the table. CLI11 keeps references into
+// `commands`: it must outlive the parse, unmoved (a deque keeps its elements in place).
+void add_injection_commands(CLI::App& app, std::deque<InjectionCommand>& commands) {
+  for (const swarm::InjectionVerb& verb : swarm::injection_verbs()) {
+    InjectionCommand& command = commands.emplace_back();
+    command.app = app.add_subcommand(verb.name, verb.help);
+    if (!verb.actions.empty()) {
+      std::string list;
+      for (const auto& a : verb.actions) list += (list.empty() ? "" : " | ") + a;
+      command.app->add_option("action", command.action, list)->required()->check(CLI::IsMember(verb.actions));
+    }
+    for (const swarm::InjectionField& field : verb.fields)
+      command.app->add_option("--" + field.name, command.values[field.name], field.help);
+    command.app->fallthrough();  // --domain etc. may follow the command
+  }
 }
 
 struct RecordCommand {
@@ -228,7 +215,7 @@ int main(int argc, char** argv) {
   app.add_option("--wait", wait_s, "injection: seconds to wait for the running swarm")->check(CLI::PositiveNumber)->capture_default_str();
   RecordCommand record;
   add_record_command(app, record);
-  std::array<InjectionCommand, 5> injections;
+  std::deque<InjectionCommand> injections;
   add_injection_commands(app, injections);
   ServeCommand serve;
   add_serve_command(app, serve);
@@ -238,7 +225,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   app.allow_extras();
   if (const auto exit_code = swarm::process::parse_command_line(app, argc, argv)) return *exit_code;
-  const std::string commands = "record, serve, goal, clear-goal, obstacle, formation, leader, console";
+  const std::string commands = "record, serve, " + swarm::injection_verb_names() + ", console";
   if (!app.remaining().empty()) {
     const std::string word = app.remaining().front();
     std::cerr << "ground_station: " << (app.get_subcommands().empty() ? "unknown command '" : "unexpected '") << word
@@ -251,7 +238,6 @@ int main(int argc, char** argv) {
   }
 
   swarm::process::setup_logging("ground_station", common.log_level);
-  swarm::dds::clean_stale_shared_memory_at_start();  // files of killed processes (dds/shm_cleanup.hpp)
   return swarm::process::run_guarded([&] {
     // Before the participant: its threads inherit the policy and the affinity.
     if (const auto applied = swarm::process::apply_realtime(realtime); !applied.empty()) spdlog::info("real-time: {}", applied);

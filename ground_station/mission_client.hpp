@@ -11,16 +11,10 @@
 #include "core/mission.hpp"
 #include "dds/mission_channel.hpp"
 #include "dds/participant.hpp"
+#include "ground_station/injection.hpp"  // parse_injection: the commands' words -> the change to inject
 #include "swarm_msgs/swarmPubSubTypes.h"
 
 namespace swarm {
-
-struct WorldView {
-  std::string scenario;
-  std::vector<VehicleId> vehicles;
-  WorldLimits limits;
-  bool lockstep = false;
-};
 
 class MissionClient {
  public:
@@ -40,7 +34,9 @@ class MissionClient {
   std::optional<WorldView> known_world() const;
   Mission mission() const;
   // Validates and publishes. Returns the problems (nothing published) or empty.
-  std::vector<std::string> inject(const TimelineEvent& event, double ack_timeout_s = 3.0);
+  std::vector<std::string> inject(const TimelineEvent& event, double ack_timeout_s = kAckTimeout_s);
+  // The CLI's and the console's wait for every reader's acknowledgement of a change.
+  static constexpr double kAckTimeout_s = 3.0;
 
  private:
   std::unique_ptr<dds::Participant> participant_;
@@ -55,12 +51,5 @@ class MissionClient {
   WorldView world_;
   bool have_world_ = false;
 };
-
-// Parses the words of an injection command ("goal --x 5 --y -1", "obstacle add
-// --id 2 --x 1 --y 0 --radius 0.4", "formation --shape line", "leader --id 2",
-// "clear-goal") into an event, using the current mission for shapes and ids.
-// Throws std::invalid_argument with a message for a malformed command.
-TimelineEvent parse_injection(const std::vector<std::string>& words, const Mission& current);
-std::string injection_help();
 
 }  // namespace swarm

@@ -13,19 +13,9 @@
 #include <CLI/CLI.hpp>
 
 #include "dds/participant.hpp"
+#include "process/exit_code.hpp"  // ExitCode, code(): the exit codes of every executable
 
 namespace swarm::process {
-
-// The exit codes of every executable (README "Running things").
-enum class ExitCode : int {
-  kOk = 0,
-  kFailure = 1,       // a runtime error (DDS, I/O), printed as one line
-  kUsage = 2,         // bad command line, environment variable or scenario
-  kNotSettled = 3,    // --until-settled: duration reached without settling
-  kNoSwarm = 4,       // ground_station injection: no running swarm found
-  kInterrupted = 130, // stopped by a signal before the run started
-};
-constexpr int code(ExitCode c) { return static_cast<int>(c); }
 
 // A bad command line or environment value found after CLI11's parse (e.g. an
 // unknown vehicle id, SWARM_DOMAIN=abc): run_guarded prints it, exits 2.

@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "dds/shm_cleanup.hpp"
 #include "process/process_support.hpp"
 #include "process/realtime.hpp"
 #include "sim_world/sim_world_node.hpp"
@@ -75,7 +74,6 @@ int main(int argc, char** argv) {
     // Before the participant: its threads inherit the policy and the affinity.
     if (const auto applied = swarm::process::apply_realtime(realtime); !applied.empty()) spdlog::info("real-time: {}", applied);
     const auto dds_options = swarm::process::participant_options(common, "sim_world");
-    swarm::dds::clean_stale_shared_memory_at_start();  // files of killed processes (dds/shm_cleanup.hpp)
     auto& stop = swarm::process::install_stop_handlers();
     swarm::SimWorldNode node(scenario, options, dds_options);
     return node.run(stop);

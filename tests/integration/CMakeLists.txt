@@ -29,7 +29,7 @@ endfunction()
 swarm_process_test(test_swarm_processes SOURCES test_swarm_processes.cpp DEPS swarm::inprocess_run swarm::scenario swarm::dds swarm::msgs)
 swarm_process_test(test_mission SOURCES test_mission.cpp DEPS swarm::inprocess_run swarm::scenario swarm::dds)
 swarm_process_test(test_run_records SOURCES test_run_records.cpp DEPS swarm::scenario)
-swarm_process_test(test_bad_input SOURCES test_bad_input.cpp DEPS ground_station_node swarm::process swarm::scenario)
+swarm_process_test(test_bad_input SOURCES test_bad_input.cpp DEPS mission_client swarm::process swarm::scenario)
 swarm_process_test(test_plot_run SOURCES test_plot_run.cpp)
 swarm_process_test(test_realtime_options SOURCES test_realtime_options.cpp DEPS swarm::process)
 

@@ -185,7 +185,7 @@ TEST(BadInput, ParticipantOptionsFromEnvironment) {
   env.erase("SWARM_PEERS");
 }
 
-// Issue 15: SWARM_ROS2_NAMES is 0 or 1, nothing else; the flag sets it too.
+// SWARM_ROS2_NAMES is 0 or 1, nothing else; the flag sets it too.
 TEST(BadInput, Ros2NamesFromEnvironmentAndFlag) {
   std::map<std::string, std::string> env;
   auto lookup = [&env](const char* name) -> const char* {

@@ -23,6 +23,7 @@ swarm_unit_test(test_quadrotor_dynamics SOURCES test_quadrotor_dynamics.cpp DEPS
 swarm_unit_test(test_single_vehicle SOURCES test_single_vehicle.cpp DEPS swarm::agent_cycle swarm::world swarm::formation_controller)
 swarm_unit_test(test_paper_scenario SOURCES test_paper_scenario.cpp DEPS swarm::inprocess_run swarm::scenario swarm::world swarm::formation_metrics LABEL closedloop)
 swarm_unit_test(test_formation_shapes SOURCES test_formation_shapes.cpp DEPS swarm::formation)
+swarm_unit_test(test_formation_realisability SOURCES test_formation_realisability.cpp DEPS swarm::formation)
 swarm_unit_test(test_scenario SOURCES test_scenario.cpp DEPS swarm::scenario)
 swarm_unit_test(test_metrics SOURCES test_metrics.cpp DEPS swarm::formation_metrics)
 swarm_unit_test(test_world SOURCES test_world.cpp DEPS swarm::world)
@@ -55,9 +56,13 @@ set_tests_properties(sanitizer_triage_own_lock_in_fast_dds_cycle_fails PROPERTIE
 add_test(NAME sanitizer_triage_fast_dds_only_passes COMMAND ${Python3_EXECUTABLE} ${SWARM_TRIAGE} ${SWARM_TSAN_DATA}/tsan_third_party.txt)
 set_tests_properties(sanitizer_triage_fast_dds_only_passes PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "triage: 0 report\\(s\\) in our code, 2 in third-party")
-swarm_unit_test(test_dashboard_model SOURCES test_dashboard_model.cpp DEPS dashboard_model nlohmann_json::nlohmann_json)
+swarm_unit_test(test_dashboard_model SOURCES test_dashboard_model.cpp DEPS dashboard_model injection nlohmann_json::nlohmann_json)
 
 # Every script of deploy/ and bench/: --help exits 0 with its usage and starts
 # nothing; an option without its value is one line and exit 2 (the script says how).
 add_test(NAME scripts_help_and_missing_values COMMAND ${PROJECT_SOURCE_DIR}/tests/unit/test_scripts_cli.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(scripts_help_and_missing_values PROPERTIES LABELS unit TIMEOUT 120)
+
+# No function of the product over 80 lines of C++ or 60 of deploy/'s shell.
+add_test(NAME function_lengths COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/unit/check_function_lengths.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(function_lengths PROPERTIES LABELS unit TIMEOUT 60)

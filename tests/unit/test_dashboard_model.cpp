@@ -4,10 +4,12 @@
 
 #include <random>
 #include <stdexcept>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "ground_station/dashboard_model.hpp"
+#include "ground_station/injection.hpp"
 
 namespace swarm {
 namespace {
@@ -44,7 +46,9 @@ std::vector<VehicleSnapshot> triangle(double side) {
 
 TEST(DashboardModel, StateCarriesVehiclesErrorsMissionAndHealth) {
   DashboardModel model(0.05);
-  model.set_world({"paper_delta", WorldLimits{}, true});
+  WorldView world;
+  world.scenario = "paper_delta";
+  model.set_world(world);
   model.set_mission(delta_mission(), 0.0);
   model.on_state(12.5, 1250, true, 9.5, triangle(2.5), 1.0);
   AgentHealth h;
@@ -105,21 +109,78 @@ TEST(DashboardModel, HistoryIsSampledAndRestartsWithTheSimulator) {
   EXPECT_EQ(json::parse(model.history_json())["time"].size(), 1u);
 }
 
-TEST(DashboardRequests, BodiesBecomeTheCliWords) {
+// The change a POST body asks for, as the API computes it.
+TimelineEvent from_body(const std::string& item, const std::string& body, const Mission& m) {
+  return injection_event(request_from_json(item, body, m), m);
+}
+
+void expect_same_change(const TimelineEvent& a, const TimelineEvent& b, const std::string& what) {
+  EXPECT_EQ(a.kind, b.kind) << what;
+  EXPECT_EQ(a.goal, b.goal) << what;
+  EXPECT_EQ(a.obstacle.id, b.obstacle.id) << what;
+  EXPECT_EQ(a.obstacle.center, b.obstacle.center) << what;
+  EXPECT_EQ(a.obstacle.radius, b.obstacle.radius) << what;
+  EXPECT_EQ(a.leader, b.leader) << what;
+  ASSERT_EQ(a.formation.has_value(), b.formation.has_value()) << what;
+  if (!a.formation) return;
+  EXPECT_EQ(a.formation->name, b.formation->name) << what;
+  EXPECT_EQ(a.formation->members, b.formation->members) << what;
+  EXPECT_EQ(a.formation->leader, b.formation->leader) << what;
+  ASSERT_EQ(a.formation->edges.size(), b.formation->edges.size()) << what;
+  for (std::size_t k = 0; k < a.formation->edges.size(); ++k) {
+    EXPECT_EQ(a.formation->edges[k].id_i, b.formation->edges[k].id_i) << what;
+    EXPECT_EQ(a.formation->edges[k].id_j, b.formation->edges[k].id_j) << what;
+    EXPECT_EQ(a.formation->edges[k].distance, b.formation->edges[k].distance) << what;
+  }
+}
+
+// One vocabulary: a body asks for exactly the change of the CLI words it
+// spells (ground_station/injection.hpp's table is read by both).
+TEST(DashboardRequests, BodiesAskForTheChangeOfTheSameCliWords) {
   const Mission m = delta_mission();
-  EXPECT_EQ(injection_words("goal", R"({"x": 5, "y": -1.25})", m), (Words{"goal", "--x", "5", "--y", "-1.25"}));
-  EXPECT_EQ(injection_words("clear-goal", "", m), (Words{"clear-goal"}));
-  EXPECT_EQ(injection_words("obstacle", R"({"action":"add","x":1,"y":0,"radius":0.4})", m),
-            (Words{"obstacle", "add", "--id", "5", "--x", "1", "--y", "0", "--radius", "0.4"}));  // next free id
-  EXPECT_EQ(injection_words("obstacle", R"({"action":"remove","id":4})", m), (Words{"obstacle", "remove", "--id", "4"}));
-  EXPECT_EQ(injection_words("leader", R"({"id":2})", m), (Words{"leader", "--id", "2"}));
-  EXPECT_EQ(injection_words("formation", R"({"shape":"line","spacing":2,"members":[1,2,3]})", m),
-            (Words{"formation", "--shape", "line", "--spacing", "2", "--members", "1,2,3"}));
-  EXPECT_EQ(injection_words("formation", R"({"distances":[[0,2],[2,0]]})", m), (Words{"formation", "--distances", "[[0,2],[2,0]]"}));
-  // A double survives the trip through text unchanged.
-  const auto w = injection_words("goal", R"({"x": 0.1, "y": 3.0000000000000004})", m);
-  EXPECT_EQ(std::stod(w[2]), 0.1);
-  EXPECT_EQ(std::stod(w[4]), 3.0000000000000004);
+  const std::vector<std::tuple<std::string, std::string, Words>> same = {
+      {"goal", R"({"x": 5, "y": -1.25})", {"goal", "--x", "5", "--y", "-1.25"}},
+      {"clear-goal", "", {"clear-goal"}},
+      {"obstacle", R"({"action":"add","x":1,"y":0,"radius":0.4})",  // the next free id
+       {"obstacle", "add", "--id", "5", "--x", "1", "--y", "0", "--radius", "0.4"}},
+      {"obstacle", R"({"action":"move","id":4,"x":-2,"y":1,"radius":0.3})",
+       {"obstacle", "move", "--id", "4", "--x", "-2", "--y", "1", "--radius", "0.3"}},
+      {"obstacle", R"({"action":"remove","id":4})", {"obstacle", "remove", "--id", "4"}},
+      {"leader", R"({"id":2})", {"leader", "--id", "2"}},
+      {"formation", R"({"shape":"line","spacing":2,"members":[1,2,3]})",
+       {"formation", "--shape", "line", "--spacing", "2", "--members", "1,2,3"}},
+      {"formation", R"({"distances":[[0,2.5],[2.5,0]],"members":[1,2],"leader":2,"name":"pair"})",
+       {"formation", "--distances", "[[0,2.5],[2.5,0]]", "--members", "1,2", "--leader", "2", "--name", "pair"}},
+  };
+  for (const auto& [item, body, words] : same) expect_same_change(from_body(item, body, m), parse_injection(words, m), body);
+  // A line of 3 at 2 m: two edges of 2 m along the line (and its brace).
+  const TimelineEvent line = from_body("formation", R"({"shape":"line","spacing":2})", m);
+  ASSERT_TRUE(line.formation);
+  EXPECT_EQ(line.formation->members, (std::vector<VehicleId>{1, 2, 3}));
+  for (const auto& e : line.formation->edges) EXPECT_TRUE(e.distance == 2.0 || e.distance == 4.0) << e.distance;
+  EXPECT_EQ(from_body("obstacle", R"({"action":"add","x":1,"y":0,"radius":0.4})", m).obstacle.id, 5u);
+  // A double arrives unchanged (no trip through text).
+  const TimelineEvent goal = from_body("goal", R"({"x": 0.1, "y": 3.0000000000000004})", m);
+  EXPECT_EQ(goal.goal.x(), 0.1);
+  EXPECT_EQ(goal.goal.y(), 3.0000000000000004);
+}
+
+// The help, the CLI's command list and the API name the same verbs.
+TEST(DashboardRequests, EveryVerbOfTheTableIsInTheHelpAndTheApi) {
+  const Mission m = delta_mission();
+  const std::string help = injection_help();
+  for (const InjectionVerb& verb : injection_verbs()) {
+    EXPECT_NE(help.find("  " + verb.name), std::string::npos) << verb.name;
+    EXPECT_NE(injection_verb_names().find(verb.name), std::string::npos) << verb.name;
+    for (const InjectionField& f : verb.fields) EXPECT_NE(help.find("--" + f.name + " "), std::string::npos) << f.name;
+    try {
+      request_from_json(verb.name, "{}", m);
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).find("unknown item"), std::string::npos) << verb.name << ": " << e.what();
+    }
+  }
+  EXPECT_NE(help.find("obstacle add --id N --x X --y Y --radius R"), std::string::npos) << help;
+  EXPECT_THROW(request_from_json("teleport", "{}", m), std::invalid_argument);
 }
 
 TEST(DashboardRequests, BadBodiesAreRefusedWithAMessage) {
@@ -152,7 +213,7 @@ TEST(DashboardRequests, BadBodiesAreRefusedWithAMessage) {
   };
   for (const auto& [item, body] : bad) {
     try {
-      injection_words(item, body, m);
+      from_body(item, body, m);
       ADD_FAILURE() << item << " " << body << " was accepted";
     } catch (const std::invalid_argument& e) {
       EXPECT_GT(std::string(e.what()).size(), 5u) << body;
@@ -179,7 +240,7 @@ TEST(DashboardRequests, RandomBodiesNeverThrowAnythingElse) {
       }
     }
     try {
-      injection_words(items[rng() % items.size()], body, m);
+      from_body(items[rng() % items.size()], body, m);
     } catch (const std::invalid_argument&) {
     } catch (const std::exception& e) {
       FAIL() << "body " << body << " threw " << e.what();

@@ -17,4 +17,4 @@ uint64 overruns  # cycles that missed their deadline since start
 float64 state_age  # s of wall time from state publication to use
 uint32 neighbours_lost  # formation neighbours ignored for stale state
 uint64 samples_rejected  # mission samples that failed validation
-bool failsafe_hold  # true: inputs stale, agent commands a level hover
+bool failsafe_hold  # true: inputs stale, the agent stops commanding; the simulator brakes the vehicle to a hover once its last command is older than the command timeout
