@@ -11,27 +11,23 @@
 # works. Needs only bash, awk (POSIX; mawk is fine), sort and gnuplot.
 # Exit codes: 0 figures written (skipped ones are warned about), 1 gnuplot failed
 # or no figure could be drawn, 2 bad usage or missing input.
+#
+# usage: deploy/plot_run.sh RUN_DIR [options]
+#
+#   RUN_DIR           a run directory (states.csv, errors.csv, status.csv, mission.csv;
+#                     summary.json and scenario.yaml are used when present)
+#   --out DIR         where the PNG files go (default RUN_DIR/figures)
+#   --size WxH        image size in pixels (default 900x650)
+#   --zoom S          length of the zoomed first window of leader_controls.png, s (default 5)
+#   --terminal T      pngcairo or png (default: pngcairo when gnuplot has it, else png)
+#   --max-points N    at most N points per vehicle path and per time series (default 5000)
+#   --title TEXT      name shown in the figure titles (default: the scenario name from summary.json)
+#   --prefix P        prepend P to the file names (e.g. delta_ gives delta_trajectories.png)
+#   -h, --help        this text
+#
+# Writes trajectories.png, pair_errors.png, leader_controls.png and summary_metrics.png.
+# Example: deploy/plot_run.sh runs/paper_delta-20260101-120000-1234 --out docs/figures/delta
 set -uo pipefail
-
-usage() {
-  cat <<'TXT'
-usage: deploy/plot_run.sh RUN_DIR [options]
-
-  RUN_DIR           a run directory (states.csv, errors.csv, status.csv, mission.csv;
-                    summary.json and scenario.yaml are used when present)
-  --out DIR         where the PNG files go (default RUN_DIR/figures)
-  --size WxH        image size in pixels (default 900x650)
-  --zoom S          length of the zoomed first window of leader_controls.png, s (default 5)
-  --terminal T      pngcairo or png (default: pngcairo when gnuplot has it, else png)
-  --max-points N    at most N points per vehicle path and per time series (default 5000)
-  --title TEXT      name shown in the figure titles (default: the scenario name from summary.json)
-  --prefix P        prepend P to the file names (e.g. delta_ gives delta_trajectories.png)
-  -h, --help        this text
-
-Writes trajectories.png, pair_errors.png, leader_controls.png and summary_metrics.png.
-Example: deploy/plot_run.sh runs/paper_delta-20260101-120000-1234 --out docs/figures/delta
-TXT
-}
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"  # die, warn, need_value
 swarm_script plot_run
@@ -39,7 +35,7 @@ swarm_script plot_run
 RUN_DIR=""; OUT=""; SIZE="900x650"; ZOOM=5; TERM_CHOICE=""; TITLE=""; PREFIX=""; MAX_POINTS=5000
 while [ $# -gt 0 ]; do
   case "$1" in
-    -h|--help) usage; exit 0;;
+    -h|--help) show_usage; exit 0;;
     --out) need_value "$@"; OUT="$2"; shift 2;;
     --size) need_value "$@"; SIZE="$2"; shift 2;;
     --zoom) need_value "$@"; ZOOM="$2"; shift 2;;
@@ -51,7 +47,7 @@ while [ $# -gt 0 ]; do
     *) [ -z "$RUN_DIR" ] || die "only one RUN_DIR, got '$RUN_DIR' and '$1'"; RUN_DIR="$1"; shift;;
   esac
 done
-[ -n "$RUN_DIR" ] || { usage >&2; exit 2; }
+[ -n "$RUN_DIR" ] || usage_error
 [[ "$SIZE" =~ ^([1-9][0-9]{2,4})x([1-9][0-9]{2,4})$ ]] || die "--size must be WxH in pixels, e.g. 900x650 (got '$SIZE')"
 WIDTH="${BASH_REMATCH[1]}"; HEIGHT="${BASH_REMATCH[2]}"
 [[ "$ZOOM" =~ ^[0-9]+([.][0-9]+)?$ ]] && [ "$ZOOM" != 0 ] || die "--zoom must be a positive number of seconds (got '$ZOOM')"
@@ -193,9 +189,10 @@ NMARKS=$(wc -l < "$TMP/mission_changes")
 # --- (a) trajectories --------------------------------------------------------
 # traj.dat: one block per vehicle (sorted by id), "x y" rows, blocks split by two blank lines.
 # ends.dat: order id x0 y0 xf yf.
-plot_trajectories() {
+# trajectory_data: states_sorted, traj.dat, ends.dat, traj_range; fails (warned) when there is nothing to draw.
+trajectory_data() {
   if [ "$(data_rows "$RUN_DIR/states.csv")" -eq 0 ]; then
-    warn "states.csv has no rows: skipping trajectories.png"; return
+    warn "states.csv has no rows: skipping trajectories.png"; return 1
   fi
   awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i
                      if (!("t" in c) || !("id" in c) || !("x" in c) || !("y" in c)) { print "plot_run: states.csv lacks t/id/x/y columns" > "/dev/stderr"; exit 3 }
@@ -203,7 +200,7 @@ plot_trajectories() {
            NF > 1 && $c["x"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ && $c["y"] ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ {
              print $c["id"], $c["t"], $c["x"], $c["y"] }' "$RUN_DIR/states.csv" \
     | sort -s -k1,1n -k2,2g > "$TMP/states_sorted" || die "cannot use $RUN_DIR/states.csv"
-  [ -s "$TMP/states_sorted" ] || { warn "states.csv has no numeric x/y rows: skipping trajectories.png"; return; }
+  [ -s "$TMP/states_sorted" ] || { warn "states.csv has no numeric x/y rows: skipping trajectories.png"; return 1; }
   awk -v maxp="$MAX_POINTS" -v traj="$TMP/traj.dat" -v ends="$TMP/ends.dat" -v range="$TMP/traj_range" '
     function finish() {
       if (kept != last) print last > traj
@@ -226,8 +223,10 @@ plot_trajectories() {
     }
     END { if (started) finish(); print xmin, xmax, ymin, ymax > range }
   ' "$TMP/states_sorted" "$TMP/states_sorted"
+}
 
-  # Plot range: paths, goals and obstacle discs, padded; equal scale via "size ratio -1".
+# Plot range (XMIN XMAX YMIN YMAX): paths, goals and obstacle discs, padded; equal scale via "size ratio -1".
+trajectory_range() {
   read -r XMIN XMAX YMIN YMAX < "$TMP/traj_range"
   read -r XMIN XMAX YMIN YMAX < <(awk -v a="$XMIN" -v b="$XMAX" -v c="$YMIN" -v d="$YMAX" '
     FILENAME ~ /goals.dat$/ { x = $2; y = $3; if (x < a) a = x; if (x > b) b = x; if (y < c) c = y; if (y > d) d = y; next }
@@ -235,8 +234,11 @@ plot_trajectories() {
     END { s = (b - a > d - c) ? b - a : d - c; p = 0.06 * s; if (p < 0.3) p = 0.3
           printf "%.6g %.6g %.6g %.6g\n", a - p, b + p, c - p, d + p }
   ' "$TMP/goals.dat" "$TMP/obst_final.dat" "$TMP/obst_prev.dat")
+}
 
-  # collisions.dat: x y of each collision event's vehicle at the event time (events.csv is optional).
+# collisions.dat: x y of each collision event's vehicle at the event time (events.csv is optional); NCOLL of them.
+# edges.dat: dotted lines between the final positions of the errors.csv pairs (small swarms only).
+collisions_and_edges() {
   : > "$TMP/collisions.dat"
   if [ -f "$RUN_DIR/events.csv" ] && [ "$(data_rows "$RUN_DIR/events.csv")" -gt 0 ]; then
     awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
@@ -248,15 +250,16 @@ plot_trajectories() {
          END { for (i = 1; i <= n; i++) if (best[i] >= 0) print bx[i], by[i] }' "$TMP/events" "$TMP/states_sorted" > "$TMP/collisions.dat"
   fi
   NCOLL=$(wc -l < "$TMP/collisions.dat")
-
-  # Final formation: dotted lines between the final positions of the errors.csv pairs (small swarms only).
   head -1 "$RUN_DIR/errors.csv" | tr ',' '\n' | awk -F_ '/^e_[0-9]+_[0-9]+$/ { print $2, $3 }' > "$TMP/pairs"
   : > "$TMP/edges.dat"
   if [ "$(wc -l < "$TMP/pairs")" -le 15 ]; then
     awk 'NR == FNR { x[$2] = $5; y[$2] = $6; next } ($1 in x) && ($2 in x) { print x[$1], y[$1]; print x[$2], y[$2]; print "" }' \
       "$TMP/ends.dat" "$TMP/pairs" > "$TMP/edges.dat"
   fi
+}
 
+# trajectories.gp from the data files above.
+trajectories_script() {
   {
     echo "$TERMINAL"
     echo "set output 'trajectories.png'"
@@ -300,6 +303,13 @@ plot_trajectories() {
     [ -s "$TMP/obst_prev.dat" ] && printf ", \\\\\n  keyentry with boxes %s dt 2 title 'obstacle (earlier)'" "$PREV_FILL"
     echo
   } > "$TMP/trajectories.gp"
+}
+
+plot_trajectories() {
+  trajectory_data || return 0
+  trajectory_range
+  collisions_and_edges
+  trajectories_script
   run_gnuplot trajectories || FAILED=1
 }
 plot_trajectories
