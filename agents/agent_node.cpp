@@ -44,11 +44,13 @@ std::vector<VehicleId> parse_id_list(const std::string& text) {
   return ids;
 }
 
-AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, const dds::ParticipantOptions& dds_options)
+AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, const dds::ParticipantOptions& dds_options,
+                     std::shared_ptr<const ControlLaw> law)
     : scenario_(scenario),
       options_(options),
       rate_hz_(options.rate_hz > 0 ? options.rate_hz : scenario.agent.rate_hz),
-      input_timeout_s_(options.input_timeout_s > 0 ? options.input_timeout_s : scenario.agent.input_timeout_s) {
+      input_timeout_s_(options.input_timeout_s > 0 ? options.input_timeout_s : scenario.agent.input_timeout_s),
+      law_(law ? std::move(law) : std::shared_ptr<const ControlLaw>(make_law(scenario.controller))) {
   mission_.revisions = MissionRevisions{};  // none received yet
   const auto known = scenario_.vehicle_ids();
   for (VehicleId id : options_.ids)
@@ -138,7 +140,7 @@ void AgentNode::refresh_mission() {
 
 void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<VehicleSnapshot>& vehicles,
                       std::int64_t now_ns) {
-  const AgentCycleResult r = agent_cycle(a.id, vehicles, a.formation, mission_.goal, mission_.obstacles, scenario_.controller);
+  const AgentCycleResult r = law_->compute({a.id, vehicles, a.formation, mission_.goal, mission_.obstacles});
   if (!r.self_found) return;  // the simulator does not know this vehicle (yet)
   if (a.holding) {
     spdlog::info("t={:.2f} inputs fresh again: resuming control", s.sim_time());

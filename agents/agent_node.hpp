@@ -3,7 +3,8 @@
 // participant. Each agent keeps its own state (formation view, sequence
 // numbers, loop statistics) and its own command topic; one scheduler thread
 // runs every agent's cycle at its deadline (realtime) or once per tick
-// (lockstep). The law itself is core/agent_cycle.
+// (lockstep). The law is a core/control_law.hpp ControlLaw: the scenario's
+// controller.law unless the caller gives its own.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "core/agent_cycle.hpp"
+#include "core/control_law.hpp"
 #include "core/link_faults.hpp"
 #include "core/scenario.hpp"
 #include "dds/mission_channel.hpp"
@@ -38,7 +40,9 @@ struct AgentOptions {
 
 class AgentNode {
  public:
-  AgentNode(const Scenario& scenario, const AgentOptions& options, const dds::ParticipantOptions& dds_options);
+  // `law` null: make_law(scenario.controller).
+  AgentNode(const Scenario& scenario, const AgentOptions& options, const dds::ParticipantOptions& dds_options,
+            std::shared_ptr<const ControlLaw> law = nullptr);
   ~AgentNode();
   int run(const std::atomic<bool>& stop);
 
@@ -81,6 +85,7 @@ class AgentNode {
   const AgentOptions options_;
   const double rate_hz_;
   const double input_timeout_s_;
+  const std::shared_ptr<const ControlLaw> law_;
   std::unique_ptr<dds::Participant> participant_;
   std::vector<Agent> agents_;
   std::unique_ptr<dds::Writer<msg::AgentStatus, msg::AgentStatusPubSubType>> status_writer_;

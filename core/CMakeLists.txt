@@ -15,14 +15,16 @@ swarm_core_library(quadrotor_dynamics SOURCES quadrotor_dynamics.cpp)
 swarm_core_library(formation SOURCES formation.cpp formation_shapes.cpp slot_assignment.cpp formation_redeal.cpp formation_bending.cpp DEPS potential_field)
 swarm_core_library(safety_filter SOURCES safety_filter.cpp DEPS potential_field nested_saturation)
 swarm_core_library(formation_controller SOURCES formation_controller.cpp
-  DEPS safety_filter potential_field nested_saturation altitude_yaw quadrotor_dynamics formation)
+  DEPS safety_filter potential_field nested_saturation altitude_yaw quadrotor_dynamics formation flocking)
 swarm_core_library(world SOURCES world.cpp DEPS formation_controller)
 swarm_core_library(formation_stability SOURCES formation_stability.cpp DEPS formation nested_saturation)
 swarm_core_library(formation_metrics SOURCES formation_metrics.cpp DEPS formation)
 # mission: the mission and its changes; scenario: the file that gives the first one.
 swarm_core_library(mission SOURCES mission.cpp DEPS formation world)
 swarm_core_library(scenario SOURCES scenario.cpp DEPS mission formation world yaml-cpp)
-swarm_core_library(agent_cycle SOURCES agent_cycle.cpp DEPS formation_controller)
+swarm_core_library(flocking SOURCES flocking.cpp DEPS potential_field)
+# The law seam (control_law.hpp): the paper's law (agent_cycle) and flocking.
+swarm_core_library(agent_cycle SOURCES agent_cycle.cpp control_law.cpp DEPS formation_controller flocking)
 swarm_core_library(link_faults SOURCES link_faults.cpp DEPS formation quadrotor_dynamics)
 swarm_core_library(inprocess_run SOURCES inprocess_run.cpp DEPS agent_cycle scenario formation_metrics world link_faults)
 swarm_core_library(campaign SOURCES campaign.cpp DEPS inprocess_run scenario formation yaml-cpp)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/control_law.hpp"
+
 namespace swarm {
 
 AgentCycleResult agent_cycle(VehicleId self, const std::vector<VehicleSnapshot>& vehicles,
@@ -10,9 +12,7 @@ AgentCycleResult agent_cycle(VehicleId self, const std::vector<VehicleSnapshot>&
   AgentCycleResult out;
   const VehicleSnapshot* me = nullptr;
   std::vector<Neighbour> neighbours;
-  std::vector<SafetyNeighbour> safety_neighbours;
   neighbours.reserve(vehicles.size());
-  safety_neighbours.reserve(vehicles.size());
   for (const auto& v : vehicles) {
     if (v.id == self) { me = &v; continue; }
     // A vehicle in failsafe has lost its agent: avoid it, do not pull on it.
@@ -22,18 +22,12 @@ AgentCycleResult agent_cycle(VehicleId self, const std::vector<VehicleSnapshot>&
                                            [](const auto& a, const auto& b) { return a.id < b.id; }))
       ++out.neighbours_lost;
     neighbours.push_back({v.id, v.state.position.head<2>(), cooperative});
-    // Only an active vehicle runs the safety filter this cycle and takes its share.
-    safety_neighbours.push_back({v.state.position.head<2>(), v.state.velocity.head<2>(), v.mode == VehicleMode::kActive});
   }
   if (!me) return out;
   out.self_found = true;
   const Vec2 position = me->state.position.head<2>();
   out.forces = total_force(position, neighbours, formation, goal, obstacles, config.obstacle);
-  const SafetyResult safe = safety_filter(position, me->state.velocity.head<2>(), out.forces.total, safety_neighbours,
-                                          obstacles, config.position, config.safety);
-  out.forces.safety = safe.force - out.forces.total;
-  out.forces.safety_active = safe.active;
-  out.forces.total = safe.force;
+  apply_safety_layer(self, *me, vehicles, obstacles, config, out.forces);
   out.command = position_control(me->state, out.forces.total, config);
   return out;
 }

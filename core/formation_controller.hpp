@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/altitude_yaw.hpp"
+#include "core/flocking.hpp"
 #include "core/formation.hpp"
 #include "core/nested_saturation.hpp"
 #include "core/potential_field.hpp"
@@ -14,7 +15,14 @@
 
 namespace swarm {
 
+// Which law turns an agent's inputs into its force (core/control_law.hpp,
+// docs/laws.md): the paper's potential field, or Olfati-Saber's flocking.
+// Both fly the force through the safety layer and the loops below.
+enum class ControlLawKind { kPaper, kFlocking };
+
 struct ControllerConfig {
+  ControlLawKind law = ControlLawKind::kPaper;
+  FlockingParams flocking;          // controller.flocking; used by ControlLawKind::kFlocking
   NestedSaturationParams position;  // shared by pitch and roll (Table I)
   AltitudeParams altitude;
   YawParams yaw;

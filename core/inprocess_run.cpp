@@ -30,6 +30,8 @@ RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
                              ids, sc.world.tick_period());
   StateHistory<std::vector<VehicleSnapshot>> history;
 
+  const std::unique_ptr<const ControlLaw> scenario_law = opt.law ? nullptr : make_law(sc.controller);
+  const ControlLaw& law = opt.law ? *opt.law : *scenario_law;
   RedealWatch redeal(sc.redeal);
   std::vector<std::pair<VehicleId, Vec2>> planar;
   for (std::uint64_t tick = 0; tick <= total_ticks; ++tick) {
@@ -65,7 +67,7 @@ RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
     const bool record = opt.record_every_ticks > 0 && tick % static_cast<std::uint64_t>(opt.record_every_ticks) == 0;
     if (!faulted) {
       for (VehicleId id : ids) {
-        const AgentCycleResult r = agent_cycle(id, snapshot, local[id], mission.goal, mission.obstacles, sc.controller);
+        const AgentCycleResult r = law.compute({id, snapshot, local[id], mission.goal, mission.obstacles});
         apply_command(world, id, r.command);
         if (record) sample.commands[id] = r.command;
       }
@@ -83,7 +85,7 @@ RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
           faults.not_commanding(id);
           continue;
         }
-        const AgentCycleResult r = agent_cycle(id, *held, local[id], mission.goal, mission.obstacles, sc.controller);
+        const AgentCycleResult r = law.compute({id, *held, local[id], mission.goal, mission.obstacles});
         if (!r.self_found) continue;
         faults.send_command(id, tick, input == AgentInput::kFresh ? view.phase : 0.0, r.command);
         if (record) sample.commands[id] = r.command;

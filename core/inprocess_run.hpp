@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/agent_cycle.hpp"
+#include "core/control_law.hpp"
 #include "core/formation_metrics.hpp"
 #include "core/link_faults.hpp"
 #include "core/mission.hpp"
@@ -28,6 +29,9 @@ struct InProcessOptions {
   // Called at every tick with that tick's time and metrics (before the
   // agents act), e.g. to judge a run without keeping its samples.
   std::function<void(double time, const FormationMetrics& metrics)> on_tick;
+  // The law every agent flies (core/control_law.hpp); null: the one the
+  // scenario's controller.law names. Not owned: must outlive the run.
+  const ControlLaw* law = nullptr;
 };
 
 struct RunSample {

@@ -388,13 +388,52 @@ void parse_mission(const YAML::Node& root, Scenario& s) {
   }
 }
 
+// `controller.flocking:` (core/flocking.hpp, docs/laws.md).
+void parse_flocking(const YAML::Node& f, const std::string& path, FlockingParams& p) {
+  check_keys(f, path, {"lattice_distance_m", "range_ratio", "sigma_epsilon", "bump_alpha", "bump_beta", "phi_a", "phi_b",
+                       "c1_alpha", "c2_alpha", "c1_beta", "c2_beta", "c1_gamma", "c2_gamma", "obstacle_distance_ratio",
+                       "displacement_per_acceleration_s2"});
+  p.lattice_distance = get_number(f, "lattice_distance_m", path, p.lattice_distance);
+  p.range_ratio = get_number(f, "range_ratio", path, p.range_ratio);
+  p.sigma_epsilon = get_number(f, "sigma_epsilon", path, p.sigma_epsilon);
+  p.bump_alpha = get_number(f, "bump_alpha", path, p.bump_alpha);
+  p.bump_beta = get_number(f, "bump_beta", path, p.bump_beta);
+  p.phi_a = get_number(f, "phi_a", path, p.phi_a);
+  p.phi_b = get_number(f, "phi_b", path, p.phi_b);
+  p.c1_alpha = get_number(f, "c1_alpha", path, p.c1_alpha);
+  p.c2_alpha = get_number(f, "c2_alpha", path, p.c2_alpha);
+  p.c1_beta = get_number(f, "c1_beta", path, p.c1_beta);
+  p.c2_beta = get_number(f, "c2_beta", path, p.c2_beta);
+  p.c1_gamma = get_number(f, "c1_gamma", path, p.c1_gamma);
+  p.c2_gamma = get_number(f, "c2_gamma", path, p.c2_gamma);
+  p.obstacle_distance_ratio = get_number(f, "obstacle_distance_ratio", path, p.obstacle_distance_ratio);
+  p.displacement_per_acceleration = get_number(f, "displacement_per_acceleration_s2", path, p.displacement_per_acceleration);
+  const auto problems = validate_flocking(p);
+  if (!problems.empty()) fail(path + "." + problems.front().substr(0, problems.front().find(':')),
+                              problems.front().substr(problems.front().find(':') + 2));
+}
+
+// `controller.law:` and the law's own block.
+void parse_law(const YAML::Node& c, ControllerConfig& cc) {
+  const std::string law = get<std::string>(c, "law", "controller", "paper");
+  if (law == "paper") cc.law = ControlLawKind::kPaper;
+  else if (law == "flocking") cc.law = ControlLawKind::kFlocking;
+  else fail("controller.law", "must be paper (the potential field, eq. 26) or flocking (Olfati-Saber 2006), got '" + law + "'");
+  if (c["flocking"]) {
+    if (cc.law != ControlLawKind::kFlocking)
+      fail("controller.flocking", "is given but controller.law is " + law + " (set law: flocking, or remove the block)");
+    parse_flocking(c["flocking"], "controller.flocking", cc.flocking);
+  }
+}
+
 // `controller:` (after world and vehicle: the safety distance is checked
 // against the collision distance).
 void parse_controller(const YAML::Node& c, Scenario& s) {
   ControllerConfig& cc = s.controller;
   if (c) {
-    check_keys(c, "controller", {"altitude_setpoint_m", "nested_saturation", "altitude", "yaw", "obstacle",
-                                 "vehicle_barrier", "safety", "gain_normalisation", "bending"});
+    check_keys(c, "controller", {"law", "flocking", "altitude_setpoint_m", "nested_saturation", "altitude", "yaw",
+                                 "obstacle", "vehicle_barrier", "safety", "gain_normalisation", "bending"});
+    parse_law(c, cc);
     cc.altitude_setpoint = get_positive(c, "altitude_setpoint_m", "controller", cc.altitude_setpoint);
     if (c["nested_saturation"]) parse_saturation(c["nested_saturation"], "controller.nested_saturation", cc.position);
     if (const YAML::Node a = c["altitude"]) {

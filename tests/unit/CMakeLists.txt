@@ -17,6 +17,8 @@ endfunction()
 
 # --- tests (one line per test executable; append, keep sorted by name) ---
 swarm_unit_test(test_potential_field SOURCES test_potential_field.cpp DEPS swarm::potential_field)
+swarm_unit_test(test_flocking SOURCES test_flocking.cpp DEPS swarm::flocking)
+swarm_unit_test(test_flocking_flight SOURCES test_flocking_flight.cpp DEPS swarm::flocking swarm::inprocess_run swarm::scenario LABEL closedloop)
 swarm_unit_test(test_nested_saturation SOURCES test_nested_saturation.cpp DEPS swarm::nested_saturation)
 swarm_unit_test(test_altitude_yaw SOURCES test_altitude_yaw.cpp DEPS swarm::altitude_yaw swarm::quadrotor_dynamics)
 swarm_unit_test(test_quadrotor_dynamics SOURCES test_quadrotor_dynamics.cpp DEPS swarm::quadrotor_dynamics)

@@ -396,6 +396,56 @@ TEST(ScenarioStart, BendingIsOnByDefaultReadAndChecked) {
   }
 }
 
+TEST(ScenarioStart, TheLawIsThePapersUnlessNamedAndItsKeysAreChecked) {
+  EXPECT_EQ(parse_scenario(two_vehicles("2, 0, 0")).controller.law, ControlLawKind::kPaper);
+  EXPECT_EQ(parse_scenario(two_vehicles("2, 0, 0", "controller: {law: paper}")).controller.law, ControlLawKind::kPaper);
+  const Scenario s = parse_scenario(two_vehicles(
+      "2, 0, 0", "controller: {law: flocking, flocking: {lattice_distance_m: 2.5, range_ratio: 1.3, sigma_epsilon: 0.2, "
+                 "bump_alpha: 0.3, bump_beta: 0.8, phi_a: 2, phi_b: 4, c1_alpha: 0.5, c2_alpha: 0.7, c1_beta: 2, "
+                 "c2_beta: 0.5, c1_gamma: 0.3, c2_gamma: 0.2, obstacle_distance_ratio: 0.5, "
+                 "displacement_per_acceleration_s2: 0.8}}"));
+  EXPECT_EQ(s.controller.law, ControlLawKind::kFlocking);
+  const FlockingParams& f = s.controller.flocking;
+  EXPECT_DOUBLE_EQ(f.lattice_distance, 2.5);
+  EXPECT_DOUBLE_EQ(f.range_ratio, 1.3);
+  EXPECT_DOUBLE_EQ(f.sigma_epsilon, 0.2);
+  EXPECT_DOUBLE_EQ(f.bump_alpha, 0.3);
+  EXPECT_DOUBLE_EQ(f.bump_beta, 0.8);
+  EXPECT_DOUBLE_EQ(f.phi_a, 2);
+  EXPECT_DOUBLE_EQ(f.phi_b, 4);
+  EXPECT_DOUBLE_EQ(f.c1_alpha, 0.5);
+  EXPECT_DOUBLE_EQ(f.c2_alpha, 0.7);
+  EXPECT_DOUBLE_EQ(f.c1_beta, 2);
+  EXPECT_DOUBLE_EQ(f.c2_beta, 0.5);
+  EXPECT_DOUBLE_EQ(f.c1_gamma, 0.3);
+  EXPECT_DOUBLE_EQ(f.c2_gamma, 0.2);
+  EXPECT_DOUBLE_EQ(f.obstacle_distance_ratio, 0.5);
+  EXPECT_DOUBLE_EQ(f.displacement_per_acceleration, 0.8);
+  // Each bad input names its field.
+  const std::pair<const char*, const char*> bad[] = {
+      {"{law: vicsek}", "controller.law"},
+      {"{law: 3}", "controller.law"},
+      {"{flocking: {lattice_distance_m: 2}}", "controller.flocking"},  // given while the law is the paper's
+      {"{law: flocking, flocking: {spacing: 2}}", "controller.flocking.spacing"},
+      {"{law: flocking, flocking: {lattice_distance_m: 0}}", "controller.flocking.lattice_distance_m"},
+      {"{law: flocking, flocking: {bump_alpha: 1}}", "controller.flocking.bump_alpha"},
+      {"{law: flocking, flocking: {bump_beta: 0}}", "controller.flocking.bump_beta"},
+      {"{law: flocking, flocking: {phi_a: 6, phi_b: 5}}", "controller.flocking.phi_a"},
+      {"{law: flocking, flocking: {range_ratio: 0.9}}", "controller.flocking.range_ratio"},
+      {"{law: flocking, flocking: {c2_gamma: -1}}", "controller.flocking.c2_gamma"},
+      {"{law: flocking, flocking: {c1_alpha: .nan}}", "controller.flocking.c1_alpha"},
+  };
+  for (const auto& [yaml, field] : bad) {
+    SCOPED_TRACE(yaml);
+    try {
+      parse_scenario(two_vehicles("2, 0, 0", std::string("controller: ") + yaml), "<test>");
+      FAIL() << "accepted";
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("<test>: ") + field + ":"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ScenarioStart, AnObstacleAddedOnAFlyingVehicleIsRefused) {
   Scenario sc = parse_scenario(two_vehicles("2, 0, 0"));
   Mission m = mission_from_scenario(sc);
