@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -171,17 +173,62 @@ MissionSpec make_mission(std::uint64_t seed, const CampaignRanges& ranges) {
   return m;
 }
 
+MissionSpec with_law(MissionSpec mission, const std::string& law) {
+  if (law == "paper") return mission;
+  if (law != "flocking") throw std::invalid_argument("unknown law '" + law + "' (paper or flocking)");
+  // The emitted YAML is a block mapping with no controller key: one more top-level key.
+  YAML::Emitter out;
+  out.SetDoublePrecision(15);
+  out << YAML::BeginMap << YAML::Key << "controller" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+      << "law" << YAML::Value << "flocking" << YAML::Key << "flocking" << YAML::Value << YAML::Flow << YAML::BeginMap
+      << YAML::Key << "lattice_distance_m" << YAML::Value << mission.spacing << YAML::EndMap << YAML::EndMap
+      << YAML::EndMap;
+  mission.yaml += std::string(out.c_str()) + "\n";
+  return mission;
+}
+
+namespace {
+
+// The scenario's law, measured on the way: the commands' effort and the
+// largest planar speed of the vehicles it saw this tick.
+class MeasuredLaw final : public ControlLaw {
+ public:
+  MeasuredLaw(const ControllerConfig& config, double tick_s) : law_(make_law(config)), tick_s_(tick_s) {}
+  AgentCycleResult compute(const AgentView& view) const override {
+    AgentCycleResult r = law_->compute(view);
+    if (!r.self_found) return r;
+    effort_ += (r.command.tau_theta * r.command.tau_theta + r.command.tau_phi * r.command.tau_phi) * tick_s_;
+    max_speed_ = std::max(max_speed_, find_snapshot(view.self, view.vehicles)->state.velocity.head<2>().norm());
+    return r;
+  }
+  double take_max_speed() const { return std::exchange(max_speed_, 0.0); }
+  double effort() const { return effort_; }
+
+ private:
+  const std::unique_ptr<const ControlLaw> law_;
+  const double tick_s_;
+  mutable double effort_ = 0, max_speed_ = 0;  // one run, one thread
+};
+
+}  // namespace
+
 MissionOutcome fly_mission(const MissionSpec& mission) {
   const Scenario sc = parse_scenario(mission.yaml, "campaign_" + std::to_string(mission.seed));
   MissionOutcome o;
   o.seed = mission.seed;
   InProcessOptions opt;
   opt.record_every_ticks = 0;
+  const MeasuredLaw law(sc.controller, sc.world.tick_period());
+  opt.law = &law;
+  double rest_since = -1;
   ConvergenceDetector detector{sc.run.settle_tolerance, sc.run.settle_hold_s};
   bool settled_now = false;
   double settled_since = -1;
   opt.on_tick = [&](double time, const FormationMetrics& metrics) {
+    const double speed = law.take_max_speed();  // of the previous tick's states
     if (time + 1e-9 < mission.last_change_s) return;  // judge the last mission only
+    if (speed >= kRestSpeed) rest_since = -1;
+    else if (rest_since < 0) rest_since = time;
     settled_now = detector.update(time, metrics);
     if (!settled_now) settled_since = -1;
     else if (settled_since < 0) settled_since = detector.within_since;
@@ -198,6 +245,13 @@ MissionOutcome fly_mission(const MissionSpec& mission) {
   o.settle_after_last_change_s = settled_now ? settled_since - mission.last_change_s : -1;
   o.final_max_error = r.final_metrics.max_error;
   o.final_goal_error = r.final_metrics.goal_error;
+  const double end = r.final_vehicles.empty() ? 0.0 : static_cast<double>(r.ticks) * sc.world.tick_period();
+  o.rest_after_last_change_s = rest_since >= 0 && end - rest_since >= sc.run.settle_hold_s ? rest_since - mission.last_change_s : -1;
+  o.control_effort = law.effort() / static_cast<double>(std::max<std::size_t>(1, r.final_vehicles.size()));
+  Vec2 centre = Vec2::Zero();
+  for (const auto& v : r.final_vehicles) centre += v.state.position.head<2>();
+  if (!r.final_vehicles.empty()) centre /= static_cast<double>(r.final_vehicles.size());
+  o.final_centre_goal_error = r.final_mission.goal ? (centre - *r.final_mission.goal).norm() : NAN;
   return o;
 }
 

@@ -41,6 +41,12 @@ struct MissionSpec {
 // are clear of obstacles. Valid for parse_scenario by construction (tested).
 MissionSpec make_mission(std::uint64_t seed, const CampaignRanges& ranges = {});
 
+// The same mission flown under another law (controller.law, core/control_law.hpp):
+// "paper" leaves it as it is; "flocking" adds controller: {law: flocking} with
+// the alpha-lattice's side d = the mission's spacing. Throws std::invalid_argument
+// for another name.
+MissionSpec with_law(MissionSpec mission, const std::string& law);
+
 struct MissionOutcome {
   std::uint64_t seed = 0;
   std::size_t vehicle_collisions = 0;   // world events
@@ -52,8 +58,18 @@ struct MissionOutcome {
   double settle_after_last_change_s = -1;  // sim s from the last change to the start of the final settled stretch
   double final_max_error = 0;           // m
   double final_goal_error = 0;          // m, leader to goal at the end (NaN: no goal)
+  // Law-neutral measures (a flock has no leader and no shape to settle to):
+  double final_centre_goal_error = 0;   // m, mean position of the vehicles to the goal at the end (NaN: no goal)
+  // sim s from the last change until every vehicle's planar speed stayed below
+  // kRestSpeed for the settle hold time, to the end (-1: not at rest at the end).
+  double rest_after_last_change_s = -1;
+  // Control effort: mean over vehicles of the integral of tau_theta^2 + tau_phi^2
+  // over the whole run, (rad/s^2)^2 s (the commands the law sent).
+  double control_effort = 0;
   double wall_s = 0;                    // filled by the runner
 };
+
+inline constexpr double kRestSpeed = 0.05;  // m/s
 
 // Flies the mission in process (core/inprocess_run) and judges it.
 MissionOutcome fly_mission(const MissionSpec& mission);

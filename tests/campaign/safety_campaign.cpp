@@ -89,6 +89,10 @@ int main(int argc, char** argv) {
   std::string scenario_file;
   double required_settled = 0.95;
   swarm::CampaignRanges ranges;
+  std::string law = "paper";
+  app.add_option("--law", law, "the control law every mission flies (controller.law, docs/laws.md): paper or flocking "
+                 "(the same missions; flocking's lattice side is the mission's spacing)")
+      ->capture_default_str()->check(CLI::IsMember({"paper", "flocking"}));
   app.add_option("--missions", missions, "number of missions (seeds first-seed .. first-seed + missions - 1)")->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--first-seed", first_seed, "seed of the first mission")->capture_default_str();
   app.add_option("--jobs", jobs, "missions flown at once (threads)")->capture_default_str()->check(CLI::Range(1, 64));
@@ -110,7 +114,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (replay >= 0) {
-    std::cout << swarm::make_mission(static_cast<std::uint64_t>(replay), ranges).yaml;
+    std::cout << swarm::with_law(swarm::make_mission(static_cast<std::uint64_t>(replay), ranges), law).yaml;
     return 0;
   }
   if (!scenario_file.empty()) {
@@ -145,7 +149,7 @@ int main(int argc, char** argv) {
   auto worker = [&] {
     for (std::size_t i; (i = next++) < missions;) {
       Row& row = rows[i];
-      row.spec = swarm::make_mission(first_seed + i, ranges);
+      row.spec = swarm::with_law(swarm::make_mission(first_seed + i, ranges), law);
       const auto t0 = std::chrono::steady_clock::now();
       try {
         row.outcome = swarm::fly_mission(row.spec);
@@ -190,7 +194,8 @@ int main(int argc, char** argv) {
     std::ofstream csv(out_dir + "/missions.csv");
     csv << "seed,shape,density,vehicles,spacing_m,obstacles,goal_changes,formation_change,last_change_s,duration_s,"
            "vehicle_collisions,obstacle_entries,out_of_bounds,min_separation_m,min_obstacle_clearance_m,settled,"
-           "settle_after_last_change_s,final_max_error_m,wall_s,error\n";
+           "settle_after_last_change_s,final_max_error_m,wall_s,error,law,rest_after_last_change_s,control_effort,"
+           "final_goal_error_m,final_centre_goal_error_m\n";
     for (const Row& r : rows) {
       const auto& s = r.spec;
       const auto& o = r.outcome;
@@ -199,7 +204,8 @@ int main(int argc, char** argv) {
           << s.duration_s << ',' << o.vehicle_collisions << ',' << o.obstacle_entries << ',' << o.out_of_bounds << ','
           << o.min_separation << ',' << (std::isfinite(o.min_obstacle_clearance) && o.min_obstacle_clearance < 1e8 ? std::to_string(o.min_obstacle_clearance) : "") << ','
           << (o.settled ? 1 : 0) << ',' << o.settle_after_last_change_s << ',' << o.final_max_error << ',' << o.wall_s << ','
-          << '"' << r.error << '"' << '\n';
+          << '"' << r.error << '"' << ',' << law << ',' << o.rest_after_last_change_s << ',' << o.control_effort << ','
+          << o.final_goal_error << ',' << o.final_centre_goal_error << '\n';
     }
     nlohmann::json j;
     j["missions"] = missions;

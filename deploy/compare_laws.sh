@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Both control laws (docs/laws.md) on the same seeded safety-campaign missions
+# (core/campaign.cpp), in process, and one table of what matters per law:
+# collisions, obstacle entries, formation settle, rest, closest approach,
+# control effort. Writes DIR/paper/ and DIR/flocking/ (each safety_campaign's
+# missions.csv, summary.*) and DIR/comparison.md.
+set -uo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+swarm_script compare_laws
+
+usage() {
+  cat <<'TXT'
+usage: deploy/compare_laws.sh [options]
+
+  --missions N      missions per law (default 40; seeds FIRST..FIRST+N-1)
+  --first-seed S    seed of the first mission (default 1)
+  --jobs J          missions flown at once (default 1: the machine is shared)
+  --out DIR         output directory (default runs/compare_laws)
+  --build-dir DIR   where the executables are (default: build, or $SWARM_BUILD_DIR)
+  -h, --help        this text
+TXT
+}
+
+MISSIONS=40; FIRST=1; JOBS=1; OUT="runs/compare_laws"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --missions) need_value "$@"; MISSIONS="$2"; shift 2;;
+    --first-seed) need_value "$@"; FIRST="$2"; shift 2;;
+    --jobs) need_value "$@"; JOBS="$2"; shift 2;;
+    --out) need_value "$@"; OUT="$2"; shift 2;;
+    --build-dir) need_value "$@"; BUILD="$2"; shift 2;;
+    -h|--help) usage; exit 0;;
+    *) die "unknown option $1 (see --help)";;
+  esac
+done
+[[ "$MISSIONS" =~ ^[1-9][0-9]*$ ]] || die "--missions must be a whole number >= 1"
+[[ "$FIRST" =~ ^[0-9]+$ ]] || die "--first-seed must be a whole number"
+[[ "$JOBS" =~ ^[1-9][0-9]*$ ]] || die "--jobs must be a whole number >= 1"
+require_exes tests/campaign/safety_campaign
+mkdir -p "$OUT" || die "cannot create $OUT"
+
+# The two laws side by side (each with --jobs J), then the table.
+declare -A PID=()
+for law in paper flocking; do
+  echo "== $law: $MISSIONS missions from seed $FIRST (log $OUT/$law.log)"
+  "$BUILD/tests/campaign/safety_campaign" --law "$law" --missions "$MISSIONS" --first-seed "$FIRST" --jobs "$JOBS" \
+    --require-settled 0 --out "$OUT/$law" > "$OUT/$law.log" 2>&1 &
+  PID[$law]=$!
+done
+trap 'stop_pids 5 "${PID[@]}"; exit 130' INT TERM
+for law in paper flocking; do
+  wait "${PID[$law]}"; code=$?
+  # 3: collisions or too few settled, a result; anything else is a failed run.
+  [ "$code" -eq 0 ] || [ "$code" -eq 3 ] || fail "safety_campaign --law $law ended with $code (see $OUT/$law.log)"
+done
+
+python3 - "$OUT" "$MISSIONS" "$FIRST" <<'PY' | tee "$OUT/comparison.md"
+import csv, math, sys
+out, missions, first = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+def median(v):
+    v = sorted(v)
+    return float("nan") if not v else (v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2]))
+print(f"Seeds {first}-{first + missions - 1}, {missions} missions per law, in process (deploy/compare_laws.sh).\n")
+print("| law | collisions | obstacle entries | missions with a contact | formation settled | median settle (s) | at rest | median rest (s) | closest approach (m) | min obstacle clearance (m) | median centre-to-goal (m) | median control effort ((rad/s²)² s) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+for law in ("paper", "flocking"):
+    rows = list(csv.DictReader(open(f"{out}/{law}/missions.csv")))
+    coll = sum(int(r["vehicle_collisions"]) for r in rows)
+    entries = sum(int(r["obstacle_entries"]) for r in rows)
+    contact = sum(1 for r in rows if int(r["vehicle_collisions"]) + int(r["obstacle_entries"]) > 0)
+    settled = [float(r["settle_after_last_change_s"]) for r in rows if r["settled"] == "1"]
+    rest = [float(r["rest_after_last_change_s"]) for r in rows if float(r["rest_after_last_change_s"]) >= 0]
+    sep = min(float(r["min_separation_m"]) for r in rows)
+    clear = [float(r["min_obstacle_clearance_m"]) for r in rows if r["min_obstacle_clearance_m"]]
+    centre = [float(r["final_centre_goal_error_m"]) for r in rows if not math.isnan(float(r["final_centre_goal_error_m"]))]
+    effort = [float(r["control_effort"]) for r in rows]
+    n = len(rows)
+    print(f"| {law} | {coll} | {entries} | {contact} | {len(settled)} ({100 * len(settled) / n:.0f} %) | {median(settled):.1f} | "
+          f"{len(rest)} ({100 * len(rest) / n:.0f} %) | {median(rest):.1f} | {sep:.3f} | {min(clear) if clear else float('nan'):.3f} | "
+          f"{median(centre):.2f} | {median(effort):.4f} |")
+PY
