@@ -33,6 +33,7 @@ add_subdirectory(process)     # what the three mains share: exit codes, flags, e
 add_subdirectory(sim_world)
 add_subdirectory(agents)
 add_subdirectory(ground_station)
+include(cmake/install.cmake)  # cmake --install: the quadswarm package (docs/extending.md)
 
 if(SWARM_BUILD_TESTS)
   enable_testing()

@@ -10,7 +10,7 @@ add_library(swarm_dds STATIC
   security.cpp)
 find_package(OpenSSL REQUIRED)  # dds/security.cpp checks the credentials before Fast DDS gets them
 add_library(swarm::dds ALIAS swarm_dds)
-target_include_directories(swarm_dds PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(swarm_dds PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(swarm_dds
   PUBLIC swarm::msgs swarm::scenario swarm::agent_cycle swarm::link_faults fastrtps fastcdr spdlog::spdlog Threads::Threads
   PRIVATE OpenSSL::Crypto swarm::warnings)

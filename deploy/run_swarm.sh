@@ -21,6 +21,8 @@ usage: deploy/run_swarm.sh SCENARIO.yaml [options]
                               auto: in lockstep the fastest layout measured (all agents in as few
                               processes as 25 per process allows, docs/performance.md), said on the
                               first line; one per vehicle in realtime, with --security or wire faults per vehicle
+  --agent-exe PATH            the agent executable (default BUILD/agents/agent), e.g. one built against the
+                              installed package with its own law (examples/my_law, docs/extending.md)
   --status-every N            agents publish their status (status.csv) every N-th cycle, 0 = never
                               (default 10 in lockstep: a status per cycle costs a sample and a
                               recorder wake-up on every tick; 1 in realtime)
@@ -71,13 +73,14 @@ for arg in "$@"; do
 done
 CLOCK=lockstep; DURATION=""; UNTIL=""; DOMAIN="${SWARM_DOMAIN:-0}"; TRANSPORT="${SWARM_TRANSPORT:-local}"
 PER_PROC=1; STATUS_EVERY=""; STATE_FAULTS=""; COMMAND_FAULTS=""; FAULT_LAYER=""; OUT="runs"; RUN_DIR=""; QUIET=""
-SECURITY=""; SECURITY_LEVEL=encrypt; DASHBOARD=""; DASHBOARD_BIND=127.0.0.1; RT_PRIORITY=""; LOCK_MEMORY=(); ROS2_NAMES=()
+AGENT_EXE=""; SECURITY=""; SECURITY_LEVEL=encrypt; DASHBOARD=""; DASHBOARD_BIND=127.0.0.1; RT_PRIORITY=""; LOCK_MEMORY=(); ROS2_NAMES=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --until-settled) UNTIL="--until-settled"; shift;;
     --transport) need_value "$@"; TRANSPORT="$2"; shift 2;;
     --agents-per-process) need_value "$@"; PER_PROC="$2"; shift 2;;
     --status-every) need_value "$@"; STATUS_EVERY="$2"; shift 2;;
+    --agent-exe) need_value "$@"; AGENT_EXE="$2"; shift 2;;
     --state-faults) need_value "$@"; STATE_FAULTS="$2"; shift 2;;
     --command-faults) need_value "$@"; COMMAND_FAULTS="$2"; shift 2;;
     --fault-layer) need_value "$@"; FAULT_LAYER="$2"; shift 2;;
@@ -108,7 +111,9 @@ case "$FAULT_LAYER" in sim|wire) ;; *) die "--fault-layer must be sim or wire";;
 # (docs/performance.md, realtime under a CPU hog).
 RT=("${LOCK_MEMORY[@]}")
 [ -n "$RT_PRIORITY" ] && RT+=(--rt-priority "$RT_PRIORITY")
-require_exes sim_world/sim_world agents/agent ground_station/ground_station
+require_exes sim_world/sim_world ground_station/ground_station
+[ -n "$AGENT_EXE" ] || { require_exes agents/agent; AGENT_EXE="$BUILD/agents/agent"; }
+[ -x "$AGENT_EXE" ] || die "--agent-exe '$AGENT_EXE' is not an executable"
 
 # Vehicle ids and duration from the simulator, which parses and validates the
 # scenario (a bad one ends here with its message).
@@ -216,7 +221,7 @@ for g in "${GROUPS_[@]}"; do
   GROUP_FAULTS=("${AGENT_FAULTS[@]}")
   [ -n "$WIRE_FAULT_IDS" ] && [[ "$WIRE_FAULT_IDS" != *",$g,"* ]] && GROUP_FAULTS=()
   mapfile -t SEC_AGENT < <(sec_agent "$g")
-  "$BUILD/agents/agent" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
+  "$AGENT_EXE" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
   PIDS+=($!); NAMES+=("agent $g"); LOGS+=("$RUN_DIR/agent_${g//,/_}.log")
 done
 "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" record "$SCENARIO" --run-dir "$RUN_DIR" "${DUR_ARGS[@]}" $UNTIL $QUIET \

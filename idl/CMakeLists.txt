@@ -34,6 +34,6 @@ add_library(swarm_msgs STATIC ${GEN_SOURCES} ${QOS_CPP} topics.cpp)
 add_library(swarm::msgs ALIAS swarm_msgs)
 # idl/include first: a build tree made before the versioned module still holds
 # generated/swarm_msgs/, which must not shadow the headers of idl/include.
-target_include_directories(swarm_msgs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(swarm_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 target_link_libraries(swarm_msgs PUBLIC fastrtps fastcdr)
 set_target_properties(swarm_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
