@@ -2,8 +2,11 @@
 # Both control laws (docs/laws.md) on the same seeded safety-campaign missions
 # (core/campaign.cpp), in process, and one table of what matters per law:
 # collisions, obstacle entries, formation settle, rest, closest approach,
-# control effort. Writes DIR/paper/ and DIR/flocking/ (each safety_campaign's
-# missions.csv, summary.*) and DIR/comparison.md.
+# control effort. Then a fault sweep of paper_delta under both laws (state
+# delay and loss in simulated time, bench/inprocess_faults): the delta of side
+# 2 m is also flocking's alpha-lattice, so the pair error means the same for
+# both. Writes DIR/paper/ and DIR/flocking/ (each safety_campaign's
+# missions.csv, summary.*), DIR/faults/*.json and DIR/comparison.md.
 set -uo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 swarm_script compare_laws
@@ -16,12 +19,13 @@ usage: deploy/compare_laws.sh [options]
   --first-seed S    seed of the first mission (default 1)
   --jobs J          missions flown at once (default 1: the machine is shared)
   --out DIR         output directory (default runs/compare_laws)
+  --skip-campaign   reuse DIR/paper and DIR/flocking of an earlier run: only the fault sweep and the table
   --build-dir DIR   where the executables are (default: build, or $SWARM_BUILD_DIR)
   -h, --help        this text
 TXT
 }
 
-MISSIONS=40; FIRST=1; JOBS=1; OUT="runs/compare_laws"
+MISSIONS=40; FIRST=1; JOBS=1; OUT="runs/compare_laws"; SKIP_CAMPAIGN=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --missions) need_value "$@"; MISSIONS="$2"; shift 2;;
@@ -29,6 +33,7 @@ while [ $# -gt 0 ]; do
     --jobs) need_value "$@"; JOBS="$2"; shift 2;;
     --out) need_value "$@"; OUT="$2"; shift 2;;
     --build-dir) need_value "$@"; BUILD="$2"; shift 2;;
+    --skip-campaign) SKIP_CAMPAIGN=1; shift;;
     -h|--help) usage; exit 0;;
     *) die "unknown option $1 (see --help)";;
   esac
@@ -36,22 +41,39 @@ done
 [[ "$MISSIONS" =~ ^[1-9][0-9]*$ ]] || die "--missions must be a whole number >= 1"
 [[ "$FIRST" =~ ^[0-9]+$ ]] || die "--first-seed must be a whole number"
 [[ "$JOBS" =~ ^[1-9][0-9]*$ ]] || die "--jobs must be a whole number >= 1"
-require_exes tests/campaign/safety_campaign
+require_exes tests/campaign/safety_campaign bench/inprocess_faults
 mkdir -p "$OUT" || die "cannot create $OUT"
 
 # The two laws side by side (each with --jobs J), then the table.
 declare -A PID=()
 for law in paper flocking; do
+  [ "$SKIP_CAMPAIGN" -eq 1 ] && { [ -f "$OUT/$law/missions.csv" ] || die "--skip-campaign: no $OUT/$law/missions.csv"; continue; }
   echo "== $law: $MISSIONS missions from seed $FIRST (log $OUT/$law.log)"
   "$BUILD/tests/campaign/safety_campaign" --law "$law" --missions "$MISSIONS" --first-seed "$FIRST" --jobs "$JOBS" \
     --require-settled 0 --out "$OUT/$law" > "$OUT/$law.log" 2>&1 &
   PID[$law]=$!
 done
 trap 'stop_pids 5 "${PID[@]}"; exit 130' INT TERM
-for law in paper flocking; do
+for law in "${!PID[@]}"; do
   wait "${PID[$law]}"; code=$?
   # 3: collisions or too few settled, a result; anything else is a failed run.
   [ "$code" -eq 0 ] || [ "$code" -eq 3 ] || fail "safety_campaign --law $law ended with $code (see $OUT/$law.log)"
+done
+
+# The fault sweep: paper_delta as the paper flies it (safety layer off), and
+# the same file with controller.law: flocking.
+mkdir -p "$OUT/faults"
+sed 's/^controller:$/controller:\n  law: flocking/' "$ROOT/deploy/scenarios/paper_delta.yaml" > "$OUT/faults/paper_delta_flocking.yaml"
+grep -q "law: flocking" "$OUT/faults/paper_delta_flocking.yaml" || fail "could not make the flocking variant of paper_delta"
+for law in paper flocking; do
+  scenario="$ROOT/deploy/scenarios/paper_delta.yaml"
+  [ "$law" = flocking ] && scenario="$OUT/faults/paper_delta_flocking.yaml"
+  for delay in 0 100 200 300 500; do
+    for drop in 0 0.5; do
+      "$BUILD/bench/inprocess_faults" "$scenario" --duration 200 --state-faults "delay=$delay,drop=$drop,seed=1" \
+        --summary "$OUT/faults/${law}_delay${delay}_drop${drop}.json" || fail "inprocess_faults $law delay=$delay drop=$drop"
+    done
+  done
 done
 
 python3 - "$OUT" "$MISSIONS" "$FIRST" <<'PY' | tee "$OUT/comparison.md"
@@ -78,4 +100,18 @@ for law in ("paper", "flocking"):
     print(f"| {law} | {coll} | {entries} | {contact} | {len(settled)} ({100 * len(settled) / n:.0f} %) | {median(settled):.1f} | "
           f"{len(rest)} ({100 * len(rest) / n:.0f} %) | {median(rest):.1f} | {sep:.3f} | {min(clear) if clear else float('nan'):.3f} | "
           f"{median(centre):.2f} | {median(effort):.4f} |")
+
+import json
+print("\npaper_delta for 200 s with state delay D and loss P (seed 1, in simulated time): final max pair error (m), "
+      "min separation (m), collisions. Safety layer off, as paper_delta flies.\n")
+cols = [(d, p) for d in (0, 100, 200, 300, 500) for p in ("0", "0.5")]
+print("| law | " + " | ".join(f"{d} ms, {float(p) * 100:.0f} %" for d, p in cols) + " |")
+print("|---|" + "---|" * len(cols))
+for law in ("paper", "flocking"):
+    cells = []
+    for d, p in cols:
+        j = json.load(open(f"{out}/faults/{law}_delay{d}_drop{p}.json"))
+        err = j["max_pair_error_m"]
+        cells.append(f"{err:.3f} / {j['min_pair_separation_m']:.2f} / {j['collisions']}" if err is not None else "-")
+    print(f"| {law} | " + " | ".join(cells) + " |")
 PY
