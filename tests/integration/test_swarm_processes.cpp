@@ -79,6 +79,58 @@ TEST(SwarmProcesses, PaperDeltaLockstepConvergesAndMatchesInProcess) {
   }
 }
 
+// Olfati-Saber's flocking (controller.law: flocking, docs/laws.md) through the
+// real agents, paper_delta without its goal: the agent process flies the law
+// through the same seam as the in-process runner, and lockstep ends where the
+// in-process run does. (The three end as a bent chain, not the delta: 1 at d
+// from 2 and from 3, 2 and 3 beyond r = 2.4 m, a local minimum of V that
+// algorithm 2 without a goal keeps; the pairs are compared as they are.)
+TEST(SwarmProcesses, FlockingLockstepMatchesInProcess) {
+  const std::string dir = scratch_dir("flocking_lockstep");
+  const std::string path = dir + "/paper_delta_flocking.yaml";
+  std::string text = read_text(scenario("paper_delta.yaml"));
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("\ngoal: {x: 3.0, y: 2.0}", "\ngoal: null");
+  replace("\ncontroller:\n", "\ncontroller:\n  law: flocking\n");
+  std::ofstream(path) << text;
+  const Scenario sc = load_scenario(path);
+  ASSERT_EQ(sc.controller.law, ControlLawKind::kFlocking);
+  ASSERT_FALSE(sc.goal);
+
+  Swarm swarm(dir, 58, path);
+  swarm.start_sim({"--clock", "lockstep", "--min-state-readers", "4", "--duration", "200"});
+  for (int id : {1, 2, 3}) swarm.start_agent(id);
+  swarm.start_recorder(dir + "/run", {"--duration", "60", "--quiet"});
+  ASSERT_EQ(swarm.recorder->wait(120.0), 0) << read_text(dir + "/ground_station.log");
+  swarm.sim->signal(SIGINT);
+  ASSERT_EQ(swarm.sim->wait(30.0), 0) << read_text(dir + "/sim_world.log");
+  const auto s = read_json(dir + "/run/summary.json");
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+
+  InProcessOptions opt;
+  opt.duration_s = 60;
+  opt.record_every_ticks = 0;
+  const RunResult ref = run_in_process(sc, opt);
+  ASSERT_EQ(s["pairs"].size(), ref.final_metrics.pairs.size());
+  int at_d = 0;
+  for (const auto& p : ref.final_metrics.pairs) {
+    at_d += std::abs(p.distance - 2.0) < 0.01;
+    bool found = false;
+    for (const auto& q : s["pairs"])
+      if (q["i"].get<unsigned>() == p.id_i && q["j"].get<unsigned>() == p.id_j) {
+        // summary.json prints 6 significant digits; the flock is at rest by 60 s.
+        EXPECT_NEAR(q["distance_m"].get<double>(), p.distance, 1e-5) << q.dump();
+        found = true;
+      }
+    EXPECT_TRUE(found);
+  }
+  EXPECT_GE(at_d, 2) << "the lattice pairs within r are at d";
+}
+
 // Issue 11: one RunStatistics for the recorder and the in-process runner.
 // The delta settles (~66 s), a goal move at 80 s breaks it and it settles
 // again: the recorder used to report the second settle time as settled_at
