@@ -2,8 +2,8 @@
 # Both control laws (docs/laws.md) on the same seeded safety-campaign missions
 # (core/campaign.cpp), in process, and one table of what matters per law:
 # collisions, obstacle entries, formation settle, rest, closest approach,
-# control effort. Then a fault sweep of paper_delta under both laws (state
-# delay and loss in simulated time, bench/inprocess_faults): the delta of side
+# control effort. Then a fault sweep of paper_delta under both laws (delay
+# and loss of states and commands in simulated time, bench/inprocess_faults): the delta of side
 # 2 m is also flocking's alpha-lattice, so the pair error means the same for
 # both. Writes DIR/paper/ and DIR/flocking/ (each safety_campaign's
 # missions.csv, summary.*), DIR/faults/*.json and DIR/comparison.md.
@@ -68,9 +68,10 @@ grep -q "law: flocking" "$OUT/faults/paper_delta_flocking.yaml" || fail "could n
 for law in paper flocking; do
   scenario="$ROOT/deploy/scenarios/paper_delta.yaml"
   [ "$law" = flocking ] && scenario="$OUT/faults/paper_delta_flocking.yaml"
-  for delay in 0 100 200 300 500; do
-    for drop in 0 0.5; do
-      "$BUILD/bench/inprocess_faults" "$scenario" --duration 200 --state-faults "delay=$delay,drop=$drop,seed=1" \
+  for delay in 0 50 100 125 150 200 300; do
+    for drop in 0 0.3; do
+      spec="delay=$delay,drop=$drop,seed=1"
+      "$BUILD/bench/inprocess_faults" "$scenario" --duration 200 --state-faults "$spec" --command-faults "$spec" \
         --summary "$OUT/faults/${law}_delay${delay}_drop${drop}.json" || fail "inprocess_faults $law delay=$delay drop=$drop"
     done
   done
@@ -102,16 +103,18 @@ for law in ("paper", "flocking"):
           f"{median(centre):.2f} | {median(effort):.4f} |")
 
 import json
-print("\npaper_delta for 200 s with state delay D and loss P (seed 1, in simulated time): final max pair error (m), "
-      "min separation (m), collisions. Safety layer off, as paper_delta flies.\n")
-cols = [(d, p) for d in (0, 100, 200, 300, 500) for p in ("0", "0.5")]
-print("| law | " + " | ".join(f"{d} ms, {float(p) * 100:.0f} %" for d, p in cols) + " |")
-print("|---|" + "---|" * len(cols))
-for law in ("paper", "flocking"):
+print("\npaper_delta for 200 s, the states each agent receives and the commands it sends each delayed by D and lost "
+      "with probability P in simulated time (seed 1, as deploy/robustness_sweep.sh applies a spec): final max pair "
+      "error (m) / min separation (m) / collisions. Safety layer off, as paper_delta flies.\n")
+laws, drops = ("paper", "flocking"), ("0", "0.3")
+print("| delay D (ms) | " + " | ".join(f"{law}, P = {float(p) * 100:.0f} %" for law in laws for p in drops) + " |")
+print("|---|" + "---|" * (len(laws) * len(drops)))
+for d in (0, 50, 100, 125, 150, 200, 300):
     cells = []
-    for d, p in cols:
-        j = json.load(open(f"{out}/faults/{law}_delay{d}_drop{p}.json"))
-        err = j["max_pair_error_m"]
-        cells.append(f"{err:.3f} / {j['min_pair_separation_m']:.2f} / {j['collisions']}" if err is not None else "-")
-    print(f"| {law} | " + " | ".join(cells) + " |")
+    for law in laws:
+        for p in drops:
+            j = json.load(open(f"{out}/faults/{law}_delay{d}_drop{p}.json"))
+            err = j["max_pair_error_m"]
+            cells.append(f"{err:.3f} / {j['min_pair_separation_m']:.2f} / {j['collisions']}" if err is not None else "-")
+    print(f"| {d} | " + " | ".join(cells) + " |")
 PY
