@@ -4,7 +4,7 @@ function(swarm_core_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
   add_library(swarm::${name} ALIAS ${name})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
   target_link_libraries(${name} PUBLIC Eigen3::Eigen ${ARG_DEPS} PRIVATE swarm::warnings)
 endfunction()
 
@@ -15,14 +15,16 @@ swarm_core_library(quadrotor_dynamics SOURCES quadrotor_dynamics.cpp)
 swarm_core_library(formation SOURCES formation.cpp formation_shapes.cpp formation_realisability.cpp slot_assignment.cpp formation_redeal.cpp formation_bending.cpp DEPS potential_field)
 swarm_core_library(safety_filter SOURCES safety_filter.cpp DEPS potential_field nested_saturation)
 swarm_core_library(formation_controller SOURCES formation_controller.cpp
-  DEPS safety_filter potential_field nested_saturation altitude_yaw quadrotor_dynamics formation)
+  DEPS safety_filter potential_field nested_saturation altitude_yaw quadrotor_dynamics formation flocking)
 swarm_core_library(world SOURCES world.cpp DEPS formation_controller)
 swarm_core_library(formation_stability SOURCES formation_stability.cpp DEPS formation nested_saturation)
 swarm_core_library(formation_metrics SOURCES formation_metrics.cpp DEPS formation)
 # mission: the mission and its changes; scenario: the file that gives the first one.
 swarm_core_library(mission SOURCES mission.cpp DEPS formation world)
 swarm_core_library(scenario SOURCES scenario.cpp scenario_summary.cpp DEPS mission formation world yaml-cpp)
-swarm_core_library(agent_cycle SOURCES agent_cycle.cpp DEPS formation_controller)
+swarm_core_library(flocking SOURCES flocking.cpp DEPS potential_field)
+# The law seam (control_law.hpp): the paper's law (agent_cycle) and flocking.
+swarm_core_library(agent_cycle SOURCES agent_cycle.cpp control_law.cpp DEPS formation_controller flocking)
 swarm_core_library(link_faults SOURCES link_faults.cpp DEPS formation quadrotor_dynamics)
 # mission_keeper: the mission a run flies and its changes per tick (sim_world, the in-process runner).
 swarm_core_library(mission_keeper SOURCES mission_keeper.cpp DEPS mission scenario formation world)

@@ -21,7 +21,9 @@ class InProcessRun {
         snapshot_(world_.vehicles.size()),
         faulted_(opt.state_faults || opt.command_faults),
         faults_(opt.state_faults.value_or(LinkFaultSpec{}), opt.command_faults.value_or(LinkFaultSpec{}), ids_,
-                sc.world.tick_period()) {
+                sc.world.tick_period()),
+        scenario_law_(opt.law ? nullptr : make_law(sc.controller)),
+        law_(opt.law ? *opt.law : *scenario_law_) {
     rebuild_local();
     static_cast<RunStatistics&>(result_) = RunStatistics(sc.run.settle_tolerance, sc.run.settle_hold_s);
   }
@@ -88,7 +90,7 @@ class InProcessRun {
   void command_directly(RunSample* sample) {
     const Mission& mission = keeper_.mission();
     for (VehicleId id : ids_) {
-      const AgentCycleResult r = agent_cycle(id, snapshot_, local_[id], mission.goal, mission.obstacles, sc_.controller);
+      const AgentCycleResult r = law_.compute({id, snapshot_, local_[id], mission.goal, mission.obstacles});
       apply_command(world_, id, r.command);
       if (sample) sample->commands[id] = r.command;
     }
@@ -110,7 +112,7 @@ class InProcessRun {
         faults_.not_commanding(id);
         continue;
       }
-      const AgentCycleResult r = agent_cycle(id, *held, local_[id], mission.goal, mission.obstacles, sc_.controller);
+      const AgentCycleResult r = law_.compute({id, *held, local_[id], mission.goal, mission.obstacles});
       if (!r.self_found) continue;
       faults_.send_command(id, tick, view.fresh ? view.phase : 0.0, r.command);
       if (sample) sample->commands[id] = r.command;
@@ -130,6 +132,8 @@ class InProcessRun {
   const bool faulted_;
   SimulatedTimeFaults faults_;
   StateHistory<std::vector<VehicleSnapshot>> history_;
+  const std::unique_ptr<const ControlLaw> scenario_law_;  // when opt.law is null: the scenario's controller.law
+  const ControlLaw& law_;
   RunResult result_;
 };
 
