@@ -15,8 +15,8 @@ set(SWARM_INSTALL_CMAKE ${CMAKE_INSTALL_LIBDIR}/cmake/quadswarm)
 set(SWARM_EXPORTED
   potential_field nested_saturation altitude_yaw quadrotor_dynamics formation safety_filter flocking
   formation_controller world formation_stability formation_metrics mission scenario agent_cycle link_faults
-  inprocess_run campaign
-  swarm_msgs swarm_dds swarm_process swarm_pacing agent_node agent_main swarm_warnings)
+  mission_keeper inprocess_run campaign
+  swarm_msgs swarm_dds swarm_process swarm_pacing swarm_progress swarm_provenance agent_node agent_main swarm_warnings)
 foreach(target IN LISTS SWARM_EXPORTED)
   get_target_property(kind ${target} TYPE)
   if(NOT kind STREQUAL "INTERFACE_LIBRARY")

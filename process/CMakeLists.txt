@@ -18,7 +18,7 @@ target_link_libraries(swarm_pacing PRIVATE swarm::warnings)
 # The progress part of the live lines (sim_world's and the recorder's).
 add_library(swarm_progress STATIC progress.cpp)
 add_library(swarm::progress ALIAS swarm_progress)
-target_include_directories(swarm_progress PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(swarm_progress PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(swarm_progress PRIVATE swarm::warnings)
 
 # Provenance (provenance.hpp): what sim_stats.json and summary.json record
@@ -61,7 +61,7 @@ endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/swarm.idl)
 add_library(swarm_provenance STATIC provenance.cpp)
 add_library(swarm::provenance ALIAS swarm_provenance)
-target_include_directories(swarm_provenance PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(swarm_provenance PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(swarm_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE swarm::warnings)
 set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "SWARM_GIT_COMMIT=\"${SWARM_GIT_COMMIT}\";SWARM_GIT_DIRTY=${SWARM_GIT_DIRTY};SWARM_CONTRACT_VERSION=${SWARM_CONTRACT_VERSION};SWARM_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
