@@ -2,9 +2,11 @@
 // What one agent computes per cycle, from what it has received. Shared by the
 // DDS agent process and the in-process runner so both fly the same law.
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/formation_controller.hpp"
+#include "core/spatial_grid.hpp"
 #include "core/vehicle_mode.hpp"
 
 namespace swarm {
@@ -22,9 +24,45 @@ struct AgentCycleResult {
   bool self_found = false;            // false: no state for this vehicle; command is zero
 };
 
+// One swarm state indexed for the agents that act on it: a planar grid over
+// the vehicles and their ids, built once per state (O(N log N)), so that each
+// agent's cycle looks only at the vehicles its law can be moved by instead of
+// all N. Keeps a reference to `vehicles`, which must outlive it unchanged.
+class SwarmNeighbourhood {
+ public:
+  // `config` sets the grid's cell (the safety layer's range).
+  SwarmNeighbourhood(const std::vector<VehicleSnapshot>& vehicles, const ControllerConfig& config);
+
+  const std::vector<VehicleSnapshot>& vehicles() const { return vehicles_; }
+  // Appends the indices of the vehicles with this id (ascending).
+  void indices_of(VehicleId id, std::vector<std::size_t>& out) const;
+  // Appends, ascending, the index of every vehicle within `radius` (planar) of `centre`, and maybe others.
+  void near(const Vec2& centre, double radius, std::vector<std::size_t>& out) const {
+    grid_.candidates(centre, radius, out);
+  }
+  // The largest planar speed in the state, m/s (NaN if any is not finite).
+  double max_planar_speed() const { return max_planar_speed_; }
+
+ private:
+  const std::vector<VehicleSnapshot>& vehicles_;
+  PlanarGrid grid_;
+  std::vector<std::pair<VehicleId, std::size_t>> by_id_;  // sorted
+  double max_planar_speed_ = 0.0;
+};
+
 // `vehicles` holds every vehicle of the latest swarm state, `self` among them.
+// Every vehicle is looked at: O(N) per agent, the cost of one agent alone.
 AgentCycleResult agent_cycle(VehicleId self, const std::vector<VehicleSnapshot>& vehicles,
                              const LocalFormation& formation, const std::optional<Vec2>& goal,
                              const std::vector<Obstacle>& obstacles, const ControllerConfig& config);
+
+// The same result, bit for bit, looking only at the vehicles that can move
+// it: the formation neighbours (edges, bending rows), the vehicles within the
+// avoidance distance, and those the safety layer may take in (its range, plus
+// how far a pair closing at the swarm's top speed comes within the lookahead
+// and its braking distance: core/safety_filter.hpp). For many agents of one state.
+AgentCycleResult agent_cycle(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
+                             const std::optional<Vec2>& goal, const std::vector<Obstacle>& obstacles,
+                             const ControllerConfig& config);
 
 }  // namespace swarm

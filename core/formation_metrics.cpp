@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/spatial_grid.hpp"
+
 namespace swarm {
 
 FormationMetrics compute_metrics(const std::map<VehicleId, Eigen::Vector3d>& positions, const Formation& formation,
@@ -28,9 +30,10 @@ FormationMetrics compute_metrics(const std::map<VehicleId, Eigen::Vector3d>& pos
     if (leader != positions.end()) m.goal_error = (leader->second.head<2>() - *goal).norm();
     else m.complete = false;
   }
-  for (auto a = positions.begin(); a != positions.end(); ++a)
-    for (auto b = std::next(a); b != positions.end(); ++b)
-      m.min_separation = std::min(m.min_separation, (a->second - b->second).norm());
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(positions.size());
+  for (const auto& [id, p] : positions) points.push_back(p);
+  m.min_separation = min_pair_distance(points);  // over all pairs, through a grid
   for (const auto& [id, p] : positions)
     for (const auto& o : obstacles) m.min_obstacle_clearance = std::min(m.min_obstacle_clearance, obstacle_clearance(p.head<2>(), o));
   return m;

@@ -64,8 +64,9 @@ RunResult run_in_process(const Scenario& sc, const InProcessOptions& opt) {
     RunSample sample;
     const bool record = opt.record_every_ticks > 0 && tick % static_cast<std::uint64_t>(opt.record_every_ticks) == 0;
     if (!faulted) {
+      const SwarmNeighbourhood swarm(snapshot, sc.controller);
       for (VehicleId id : ids) {
-        const AgentCycleResult r = agent_cycle(id, snapshot, local[id], mission.goal, mission.obstacles, sc.controller);
+        const AgentCycleResult r = agent_cycle(id, swarm, local[id], mission.goal, mission.obstacles, sc.controller);
         apply_command(world, id, r.command);
         if (record) sample.commands[id] = r.command;
       }

@@ -68,6 +68,19 @@ double force_to_velocity_gain(const NestedSaturationParams& position) {
   return 1.0 / sum;
 }
 
+double safety_search_radius(const SafetyFilterParams& p, double relative_speed) {
+  if (!p.enabled) return 0.0;
+  // barrier_geometry: the closest approach within the lookahead is at least
+  // now - lookahead |v|, and the braking term takes at most |v|^2 / (2 braking)
+  // with braking >= braking_deceleration; the filter keeps a vehicle whose
+  // min(now, barrier distance) is within range.
+  const double speed = std::max(relative_speed, 0.0);
+  double radius = p.range + std::max(p.lookahead, 0.0) * speed;
+  if (p.braking_deceleration > 0.0) radius += speed * speed / (2.0 * p.braking_deceleration);
+  radius = radius * (1.0 + 1e-9) + 1e-9;
+  return std::isfinite(radius) ? radius : std::numeric_limits<double>::infinity();
+}
+
 Vec2 closest_feasible_velocity(const Vec2& nominal, const std::vector<VelocityConstraint>& constraints,
                                bool* feasible, std::uint32_t* active) {
   std::vector<Vec2> candidates{nominal};

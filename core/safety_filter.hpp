@@ -86,6 +86,15 @@ SafetyResult safety_filter(const Vec2& self_position, const Vec2& self_velocity,
                            const std::vector<SafetyNeighbour>& neighbours, const std::vector<Obstacle>& obstacles,
                            const NestedSaturationParams& position, const SafetyFilterParams& params);
 
+// How far away, now, a vehicle can be that safety_filter takes in, when the
+// pair's relative planar speed is at most `relative_speed` (m/s): range, plus
+// the lookahead times that speed, plus the braking distance at one vehicle's
+// braking_deceleration (a lower bound of the barrier distance, which reaches
+// beyond range for a fast closing pair), with a relative margin for rounding.
+// A neighbour farther away than this is skipped by the filter. 0 when the
+// filter is off; infinity when the bound is not finite.
+double safety_search_radius(const SafetyFilterParams& params, double relative_speed);
+
 // A half-plane a . u >= b in velocity space (|a| = 1).
 struct VelocityConstraint {
   Vec2 normal = Vec2::UnitX();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/spatial_grid.hpp"
+
 namespace swarm {
 
 int WorldConfig::physics_steps_per_tick() const {
@@ -68,21 +70,47 @@ void update_modes(WorldState& w, const WorldConfig& c, std::vector<WorldEvent>& 
   }
 }
 
-void detect_collisions(WorldState& w, const WorldConfig& c, std::vector<WorldEvent>& events) {
-  for (std::size_t a = 0; a < w.vehicles.size(); ++a) {
-    for (std::size_t b = a + 1; b < w.vehicles.size(); ++b) {
-      const auto& va = w.vehicles[a];
-      const auto& vb = w.vehicles[b];
-      const double d = (va.state.position - vb.state.position).norm();
-      const auto key = std::make_pair(va.id, vb.id);
-      if (d < c.collision_distance) {
+// Vehicle pairs closer than the collision distance (3-D), found through a
+// planar grid of that cell size: a pair that close is also that close in the
+// plane, so every such pair is a candidate. Events come in the order of the
+// loop over all pairs (a, then b > a, by index = by id), and a contact ends
+// when its pair is no longer that close, as that loop decided.
+void detect_vehicle_collisions(WorldState& w, const WorldConfig& c, std::vector<WorldEvent>& events) {
+  const double reach = c.collision_distance;
+  std::vector<std::pair<VehicleId, VehicleId>> touching;  // this tick, ascending
+  if (reach > 0.0) {  // else (0, negative, NaN) no distance is below it
+    PlanarGrid grid(std::isfinite(reach) ? reach : 1.0);
+    std::vector<Eigen::Vector2d> planar;
+    planar.reserve(w.vehicles.size());
+    for (const SimVehicle& v : w.vehicles) planar.emplace_back(v.state.position.head<2>());
+    grid.rebuild(planar);
+    std::vector<std::size_t> near;
+    for (std::size_t a = 0; a < w.vehicles.size(); ++a) {
+      near.clear();
+      grid.candidates(planar[a], reach, near);
+      for (std::size_t b : near) {
+        if (b <= a) continue;
+        const auto& va = w.vehicles[a];
+        const auto& vb = w.vehicles[b];
+        const double d = (va.state.position - vb.state.position).norm();
+        if (!(d < reach)) continue;
+        const auto key = std::make_pair(va.id, vb.id);
+        touching.push_back(key);
         if (w.vehicle_contacts.insert(key).second)
           events.push_back({WorldEventKind::kCollisionVehicles, w.time, va.id, vb.id, d});
-      } else {
-        w.vehicle_contacts.erase(key);
       }
     }
+    std::sort(touching.begin(), touching.end());
   }
+  for (auto it = w.vehicle_contacts.begin(); it != w.vehicle_contacts.end();) {
+    const bool present = find_vehicle(w, it->first) && find_vehicle(w, it->second);
+    if (present && !std::binary_search(touching.begin(), touching.end(), *it)) it = w.vehicle_contacts.erase(it);
+    else ++it;
+  }
+}
+
+void detect_collisions(WorldState& w, const WorldConfig& c, std::vector<WorldEvent>& events) {
+  detect_vehicle_collisions(w, c, events);
   for (const SimVehicle& v : w.vehicles) {
     const auto& p = v.state.position;
     const auto& l = c.limits;

@@ -38,6 +38,7 @@ swarm_unit_test(test_formation_bending SOURCES test_formation_bending.cpp DEPS s
 swarm_unit_test(test_formation_redeal SOURCES test_formation_redeal.cpp DEPS swarm::formation)
 swarm_unit_test(test_slot_assignment SOURCES test_slot_assignment.cpp DEPS swarm::formation swarm::formation_metrics swarm::scenario)
 swarm_unit_test(test_pacing SOURCES test_pacing.cpp DEPS swarm::pacing)
+swarm_unit_test(test_spatial_grid SOURCES test_spatial_grid.cpp DEPS swarm::spatial_grid)
 
 # deploy/sanitizers/triage.py decides which ThreadSanitizer reports fail a
 # sanitizer run: a report in our code must fail it (a real race and a
