@@ -26,6 +26,11 @@ target_compile_definitions(micro_bench PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURC
 add_executable(inprocess_faults inprocess_faults.cpp)
 target_link_libraries(inprocess_faults PRIVATE swarm::inprocess_run swarm::scenario swarm::link_faults CLI11::CLI11 swarm::warnings)
 
+# inprocess_scale: CPU per vehicle-tick of the in-process runner at 10..1000
+# vehicles (docs/performance.md "Per-tick cost at scale").
+add_executable(inprocess_scale inprocess_scale.cpp)
+target_link_libraries(inprocess_scale PRIVATE swarm::inprocess_run swarm::scenario CLI11::CLI11 swarm::warnings)
+
 # discovery_probe: full-mesh discovery time of N participants configured like
 # the swarm's (deploy/measure_discovery.sh runs it in network namespaces).
 add_executable(discovery_probe discovery_probe.cpp)

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Writes deploy/scenarios/grid_{10,30,100}.yaml: the scale scenarios of the
 benchmarks. Deterministic (fixed seed), so re-running reproduces the files.
+With --counts and --directory, other sizes elsewhere (e.g. the 250 and 1000
+vehicles of bench/inprocess_scale, beyond what DDS carries: not shipped).
 
 Initial positions: vehicle k sits near grid point k-1 of the formation (the
 same square lattice core/formation_shapes.cpp builds, leader at the corner,
@@ -8,6 +10,7 @@ rows trailing along -x, columns along +y), but on a looser lattice
 (kStartSpacing) with a uniform jitter, so every pair starts >= kMinStart apart
 (nothing collides or even repels at start: the avoidance distance is 1 m) and
 the formation has to contract and translate to reach the goal."""
+import argparse
 import math
 import os
 import random
@@ -25,6 +28,7 @@ kPairGain = 1.4
 # Settle times in-process grow with N (only the leader and its neighbours feel
 # the goal, every vehicle adds drag): run.duration_s leaves ~1.5x margin.
 kDuration = {10: 200, 30: 600, 100: 3000}
+kDurationPerVehicle = 30  # s per vehicle for the other sizes (the same ~1.5x margin as grid_100)
 
 
 def grid_points(count, spacing):
@@ -104,7 +108,7 @@ def write(count, directory):
         "  input_timeout_s: 0.5",
         "",
         "run:",
-        f"  duration_s: {kDuration[count]}",
+        f"  duration_s: {kDuration.get(count, kDurationPerVehicle * count)}",
         "  settle_tolerance_m: 0.05",
         "  settle_hold_s: 3.0",
         "",
@@ -115,7 +119,23 @@ def write(count, directory):
     print(f"{path}: closest start pair {closest:.2f} m, goal {goal}")
 
 
-if __name__ == "__main__":
+def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    for n in (10, 30, 100):
-        write(n, os.path.join(root, "deploy", "scenarios"))
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--counts", default="10,30,100", help="vehicle counts, comma-separated (default: 10,30,100)")
+    parser.add_argument("--directory", default=os.path.join(root, "deploy", "scenarios"),
+                        help="where to write grid_<count>.yaml (default: deploy/scenarios)")
+    args = parser.parse_args()
+    try:
+        counts = [int(c) for c in args.counts.split(",")]
+    except ValueError:
+        parser.error(f"--counts: '{args.counts}' is not a comma-separated list of integers")
+    if any(c < 2 for c in counts):
+        parser.error("--counts: every count must be >= 2")
+    os.makedirs(args.directory, exist_ok=True)
+    for n in counts:
+        write(n, args.directory)
+
+
+if __name__ == "__main__":
+    main()

@@ -11,22 +11,24 @@ bool is_constrained(const LocalFormation& formation, VehicleId id) {
                             [](const auto& a, const auto& b) { return a.id < b.id; });
 }
 
-// Eq. (26), the safety layer and the position loop for `me`, over `others`
-// (every vehicle the law can be moved by, self excluded, in the state's order:
-// the sums run in that order).
-void fly(const VehicleSnapshot& me, const std::vector<const VehicleSnapshot*>& others, const LocalFormation& formation,
+// Eq. (26), the safety layer and the position loop for `me`. `law`: the
+// vehicles the potential field can be moved by, `safety`: those the safety
+// layer may take in; both self excluded and in the state's order (the sums
+// run in that order). Every vehicle of the state in both is the definition;
+// leaving out one that adds exactly zero changes nothing.
+void fly(const VehicleSnapshot& me, const std::vector<const VehicleSnapshot*>& law,
+         const std::vector<const VehicleSnapshot*>& safety, const LocalFormation& formation,
          const std::optional<Vec2>& goal, const std::vector<Obstacle>& obstacles, const ControllerConfig& config,
          AgentCycleResult& out) {
   std::vector<Neighbour> neighbours;
   std::vector<SafetyNeighbour> safety_neighbours;
-  neighbours.reserve(others.size());
-  safety_neighbours.reserve(others.size());
-  for (const VehicleSnapshot* v : others) {
-    // A vehicle in failsafe has lost its agent: avoid it, do not pull on it.
-    neighbours.push_back({v->id, v->state.position.head<2>(), v->mode != VehicleMode::kFailsafe});
-    // Only an active vehicle runs the safety filter this cycle and takes its share.
+  neighbours.reserve(law.size());
+  safety_neighbours.reserve(safety.size());
+  // A vehicle in failsafe has lost its agent: avoid it, do not pull on it.
+  for (const VehicleSnapshot* v : law) neighbours.push_back({v->id, v->state.position.head<2>(), v->mode != VehicleMode::kFailsafe});
+  // Only an active vehicle runs the safety filter this cycle and takes its share.
+  for (const VehicleSnapshot* v : safety)
     safety_neighbours.push_back({v->state.position.head<2>(), v->state.velocity.head<2>(), v->mode == VehicleMode::kActive});
-  }
   out.self_found = true;
   const Vec2 position = me.state.position.head<2>();
   out.forces = total_force(position, neighbours, formation, goal, obstacles, config.obstacle);
@@ -76,7 +78,7 @@ AgentCycleResult agent_cycle(VehicleId self, const std::vector<VehicleSnapshot>&
     if (v.mode == VehicleMode::kFailsafe && is_constrained(formation, v.id)) ++out.neighbours_lost;
     others.push_back(&v);
   }
-  if (me) fly(*me, others, formation, goal, obstacles, config, out);
+  if (me) fly(*me, others, others, formation, goal, obstacles, config, out);
   return out;
 }
 
@@ -85,14 +87,14 @@ AgentCycleResult agent_cycle(VehicleId self, const SwarmNeighbourhood& swarm, co
                              const ControllerConfig& config) {
   AgentCycleResult out;
   const std::vector<VehicleSnapshot>& vehicles = swarm.vehicles();
-  std::vector<std::size_t> relevant;
+  std::vector<std::size_t> law_indices;
   // Formation neighbours: the edges (pull, or lost and counted) and the bending rows.
   for (std::size_t e = 0; e < formation.constrained.size(); ++e) {
     if (e > 0 && formation.constrained[e].id == formation.constrained[e - 1].id) continue;
-    const std::size_t first = relevant.size();
-    swarm.indices_of(formation.constrained[e].id, relevant);
-    for (std::size_t k = first; k < relevant.size(); ++k)
-      if (vehicles[relevant[k]].id != self && vehicles[relevant[k]].mode == VehicleMode::kFailsafe) ++out.neighbours_lost;
+    const std::size_t first = law_indices.size();
+    swarm.indices_of(formation.constrained[e].id, law_indices);
+    for (std::size_t k = first; k < law_indices.size(); ++k)
+      if (vehicles[law_indices[k]].id != self && vehicles[law_indices[k]].mode == VehicleMode::kFailsafe) ++out.neighbours_lost;
   }
   std::vector<std::size_t> mine;
   swarm.indices_of(self, mine);
@@ -100,20 +102,33 @@ AgentCycleResult agent_cycle(VehicleId self, const SwarmNeighbourhood& swarm, co
   const VehicleSnapshot& me = vehicles[mine.back()];
   if (!formation.bending.empty() && !formation.is_leader)
     for (const BendingTriple& t : formation.bending)
-      for (VehicleId id : {t.m, t.j, t.k}) swarm.indices_of(id, relevant);
-  // Within reach: the avoidance term (zero at or beyond its distance) and the
-  // safety layer (safety_search_radius at the largest closing speed possible).
+      for (VehicleId id : {t.m, t.j, t.k}) swarm.indices_of(id, law_indices);
+  // Within reach: the avoidance term (zero at or beyond its distance, the same
+  // test as avoidance_force) and the safety layer (safety_search_radius for
+  // this pair's largest closing speed, below that of the swarm's fastest).
   const Vec2 position = me.state.position.head<2>();
-  swarm.near(position, formation.collision_avoidance_distance, relevant);
-  if (config.safety.enabled)
-    swarm.near(position, safety_search_radius(config.safety, planar_speed(me) + swarm.max_planar_speed()), relevant);
-  std::sort(relevant.begin(), relevant.end());
-  relevant.erase(std::unique(relevant.begin(), relevant.end()), relevant.end());
-  std::vector<const VehicleSnapshot*> others;
-  others.reserve(relevant.size());
-  for (std::size_t i : relevant)
-    if (vehicles[i].id != self) others.push_back(&vehicles[i]);
-  fly(me, others, formation, goal, obstacles, config, out);
+  const double avoidance = formation.collision_avoidance_distance;
+  const double own_speed = planar_speed(me);
+  const bool safety = config.safety.enabled;
+  const double reach = std::max(avoidance, safety ? safety_search_radius(config.safety, own_speed + swarm.max_planar_speed()) : 0.0);
+  std::vector<std::size_t> near;
+  swarm.near(position, reach, near);
+  std::vector<const VehicleSnapshot*> safety_vehicles;
+  safety_vehicles.reserve(near.size());
+  for (std::size_t i : near) {
+    const VehicleSnapshot& v = vehicles[i];
+    if (v.id == self) continue;
+    const double distance = (v.state.position.head<2>() - position).norm();
+    if (!(distance >= avoidance)) law_indices.push_back(i);
+    if (safety && !(distance > safety_search_radius(config.safety, own_speed + planar_speed(v)))) safety_vehicles.push_back(&v);
+  }
+  std::sort(law_indices.begin(), law_indices.end());
+  law_indices.erase(std::unique(law_indices.begin(), law_indices.end()), law_indices.end());
+  std::vector<const VehicleSnapshot*> law;
+  law.reserve(law_indices.size());
+  for (std::size_t i : law_indices)
+    if (vehicles[i].id != self) law.push_back(&vehicles[i]);
+  fly(me, law, safety_vehicles, formation, goal, obstacles, config, out);
   return out;
 }
 
