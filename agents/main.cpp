@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   swarm::process::setup_logging(name, common.log_level);
   swarm::dds::clean_stale_shared_memory_at_start();  // files of killed processes (dds/shm_cleanup.hpp)
   return swarm::process::run_guarded([&] {
-    const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
+    const swarm::Scenario scenario = swarm::process::load_scenario_for_dds(scenario_path);
     const auto known = scenario.vehicle_ids();
     for (const swarm::VehicleId vehicle : options.ids)
       if (std::find(known.begin(), known.end(), vehicle) == known.end())

@@ -346,7 +346,6 @@ void parse_vehicle_model(const YAML::Node& v, Scenario& s) {
 void parse_vehicles(const YAML::Node& vs, Scenario& s) {
   if (!vs) fail("vehicles", "is required: a list of {id, position: [x, y, z]}");
   if (!vs.IsSequence() || vs.size() == 0) fail("vehicles", "expected a non-empty list");
-  if (vs.size() > 256) fail("vehicles", "at most 256 vehicles (the SwarmState bound in idl/swarm.idl)");
   std::set<VehicleId> seen;
   for (std::size_t i = 0; i < vs.size(); ++i) {
     const std::string p = "vehicles[" + std::to_string(i) + "]";

@@ -208,6 +208,14 @@ void setup_logging(const std::string& process_name, const std::string& level) {
   spdlog::set_default_logger(logger);
 }
 
+Scenario load_scenario_for_dds(const std::string& path) {
+  Scenario scenario = load_scenario(path);
+  if (scenario.vehicles.size() > kMaxVehiclesOverDds)
+    throw ScenarioError("vehicles: at most " + std::to_string(kMaxVehiclesOverDds) + " vehicles over DDS (the SwarmState bound in idl/swarm.idl; got " +
+                        std::to_string(scenario.vehicles.size()) + "; the in-process runner takes more)");
+  return scenario;
+}
+
 int run_guarded(const std::function<int()>& body) {
   try {
     return body();

@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     return code(ExitCode::kUsage);
   }
   return swarm::process::run_guarded([&] {
-    const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
+    const swarm::Scenario scenario = swarm::process::load_scenario_for_dds(scenario_path);
     if (print_ids || print_duration) {
       if (print_ids)
         for (const swarm::VehicleId id : scenario.vehicle_ids()) std::cout << id << "\n";
