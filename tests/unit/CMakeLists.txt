@@ -40,6 +40,7 @@ swarm_unit_test(test_slot_assignment SOURCES test_slot_assignment.cpp DEPS swarm
 swarm_unit_test(test_pacing SOURCES test_pacing.cpp DEPS swarm::pacing)
 swarm_unit_test(test_spatial_grid SOURCES test_spatial_grid.cpp DEPS swarm::spatial_grid)
 swarm_unit_test(test_neighbour_search SOURCES test_neighbour_search.cpp DEPS swarm::agent_cycle swarm::formation swarm::world)
+swarm_unit_test(test_swarm_scale SOURCES test_swarm_scale.cpp DEPS swarm::inprocess_run swarm::scenario LABEL closedloop)
 
 # deploy/sanitizers/triage.py decides which ThreadSanitizer reports fail a
 # sanitizer run: a report in our code must fail it (a real race and a
