@@ -52,7 +52,7 @@ int agent_main(int argc, char** argv, const LawFactory& make_law, const std::str
                                  : "agents-" + std::to_string(options.ids.front()) + "-" + std::to_string(options.ids.back());
   swarm::process::setup_logging(name, common.log_level);
   return swarm::process::run_guarded([&] {
-    const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
+    const swarm::Scenario scenario = swarm::process::load_scenario_for_dds(scenario_path);
     if (const std::string problem = scenario.unknown_vehicle(options.ids); !problem.empty())
       throw swarm::process::UsageError(problem);
     // Before the participant: its threads inherit the policy and the affinity.

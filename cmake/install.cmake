@@ -13,7 +13,7 @@ include(CMakePackageConfigHelpers)
 set(SWARM_INSTALL_INCLUDE ${CMAKE_INSTALL_INCLUDEDIR}/quadswarm)
 set(SWARM_INSTALL_CMAKE ${CMAKE_INSTALL_LIBDIR}/cmake/quadswarm)
 set(SWARM_EXPORTED
-  potential_field nested_saturation altitude_yaw quadrotor_dynamics formation safety_filter flocking
+  potential_field nested_saturation altitude_yaw quadrotor_dynamics spatial_grid formation safety_filter flocking
   formation_controller world formation_stability formation_metrics mission scenario agent_cycle link_faults
   mission_keeper inprocess_run campaign
   swarm_msgs swarm_dds swarm_process swarm_pacing swarm_progress swarm_provenance agent_node agent_main swarm_warnings)

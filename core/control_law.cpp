@@ -8,15 +8,13 @@ const VehicleSnapshot* find_snapshot(VehicleId self, const std::vector<VehicleSn
   return nullptr;
 }
 
-void apply_safety_layer(VehicleId self, const VehicleSnapshot& me, const std::vector<VehicleSnapshot>& vehicles,
+void apply_safety_layer(const VehicleSnapshot& me, const std::vector<const VehicleSnapshot*>& neighbours,
                         const std::vector<Obstacle>& obstacles, const ControllerConfig& config, ForceBreakdown& forces) {
   std::vector<SafetyNeighbour> safety_neighbours;
-  safety_neighbours.reserve(vehicles.size());
-  for (const auto& v : vehicles) {
-    if (v.id == self) continue;
-    // Only an active vehicle runs the safety filter this cycle and takes its share.
-    safety_neighbours.push_back({v.state.position.head<2>(), v.state.velocity.head<2>(), v.mode == VehicleMode::kActive});
-  }
+  safety_neighbours.reserve(neighbours.size());
+  // Only an active vehicle runs the safety filter this cycle and takes its share.
+  for (const VehicleSnapshot* v : neighbours)
+    safety_neighbours.push_back({v->state.position.head<2>(), v->state.velocity.head<2>(), v->mode == VehicleMode::kActive});
   const SafetyResult safe = safety_filter(me.state.position.head<2>(), me.state.velocity.head<2>(), forces.total,
                                           safety_neighbours, obstacles, config.position, config.safety);
   forces.safety = safe.force - forces.total;
@@ -24,7 +22,18 @@ void apply_safety_layer(VehicleId self, const VehicleSnapshot& me, const std::ve
   forces.total = safe.force;
 }
 
+void apply_safety_layer(VehicleId self, const VehicleSnapshot& me, const std::vector<VehicleSnapshot>& vehicles,
+                        const std::vector<Obstacle>& obstacles, const ControllerConfig& config, ForceBreakdown& forces) {
+  std::vector<const VehicleSnapshot*> neighbours;
+  neighbours.reserve(vehicles.size());
+  for (const auto& v : vehicles)
+    if (v.id != self) neighbours.push_back(&v);
+  apply_safety_layer(me, neighbours, obstacles, config, forces);
+}
+
 AgentCycleResult PaperLaw::compute(const AgentView& view) const {
+  if (view.neighbourhood)
+    return agent_cycle(view.self, *view.neighbourhood, view.formation, view.goal, view.obstacles, config_);
   return agent_cycle(view.self, view.vehicles, view.formation, view.goal, view.obstacles, config_);
 }
 

@@ -26,6 +26,10 @@ struct AgentView {
   const LocalFormation& formation;
   const std::optional<Vec2>& goal;
   const std::vector<Obstacle>& obstacles;
+  // `vehicles` indexed by a spatial grid (core/agent_cycle.hpp), built once
+  // per state for every agent acting on it; null: a law looks at every vehicle.
+  // A law's result must not depend on whether it is given.
+  const SwarmNeighbourhood* neighbourhood = nullptr;
 };
 
 class ControlLaw {
@@ -69,6 +73,9 @@ std::unique_ptr<const ControlLaw> make_law(const ControllerConfig& config);
 // forces.safety and forces.safety_active. Vehicles other than `self` in
 // `vehicles` are the neighbours; only active ones take a share.
 void apply_safety_layer(VehicleId self, const VehicleSnapshot& me, const std::vector<VehicleSnapshot>& vehicles,
+                        const std::vector<Obstacle>& obstacles, const ControllerConfig& config, ForceBreakdown& forces);
+// The same with the neighbours given (self excluded), in the state's order.
+void apply_safety_layer(const VehicleSnapshot& me, const std::vector<const VehicleSnapshot*>& neighbours,
                         const std::vector<Obstacle>& obstacles, const ControllerConfig& config, ForceBreakdown& forces);
 
 // The vehicle of `self` in `vehicles`, or nullptr.

@@ -89,8 +89,9 @@ class InProcessRun {
   // Every agent acts on this tick's states; its command applies at once.
   void command_directly(RunSample* sample) {
     const Mission& mission = keeper_.mission();
+    const SwarmNeighbourhood neighbourhood(snapshot_, sc_.controller);  // one grid for every agent of this state
     for (VehicleId id : ids_) {
-      const AgentCycleResult r = law_.compute({id, snapshot_, local_[id], mission.goal, mission.obstacles});
+      const AgentCycleResult r = law_.compute({id, snapshot_, local_[id], mission.goal, mission.obstacles, &neighbourhood});
       apply_command(world_, id, r.command);
       if (sample) sample->commands[id] = r.command;
     }

@@ -16,7 +16,7 @@ int check_scenario(const std::string& path, bool print_ids, bool print_duration)
   using swarm::process::code;
   using swarm::process::ExitCode;
   try {
-    const swarm::Scenario scenario = swarm::load_scenario(path);
+    const swarm::Scenario scenario = swarm::process::load_scenario_for_dds(path);
     if (print_ids)
       for (const swarm::VehicleId id : scenario.vehicle_ids()) std::cout << id << "\n";
     if (print_duration) std::cout << scenario.run.duration_s << "\n";
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
     return code(ExitCode::kUsage);
   }
   return swarm::process::run_guarded([&] {
-    const swarm::Scenario scenario = swarm::load_scenario(scenario_path);
+    const swarm::Scenario scenario = swarm::process::load_scenario_for_dds(scenario_path);
     // Before the participant: its threads inherit the policy and the affinity.
     if (const auto applied = swarm::process::apply_realtime(realtime); !applied.empty()) spdlog::info("real-time: {}", applied);
     const auto dds_options = swarm::process::participant_options(common, "sim_world");

@@ -21,8 +21,8 @@ import sys
 CPP_LIMIT = 80
 SHELL_LIMIT = 60
 CPP_DIRS = ["core", "dds", "process", "agents", "sim_world", "ground_station"]
-# Not yet split (a pending change of its own); the list is emptied when it lands.
-EXCLUDED = ["sim_world/", "core/inprocess_run.cpp"]
+# Paths left out of the check, relative to the root (none: every product file is held to the limits).
+EXCLUDED = []
 
 
 def blank_literals(text):
