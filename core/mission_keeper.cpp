@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <utility>
 
+#include "core/constants.hpp"
+
 namespace swarm {
 namespace {
 
@@ -40,7 +42,7 @@ KeeperUpdate MissionKeeper::update(WorldState& world, const Mission* received) {
 }
 
 void MissionKeeper::apply_timeline(const WorldState& world, KeeperUpdate& out) {
-  while (next_event_ < timeline_.size() && timeline_[next_event_].time <= world.time + 1e-9) {
+  while (next_event_ < timeline_.size() && timeline_[next_event_].time <= world.time + kTimeEpsilon_s) {
     const TimelineEvent& event = timeline_[next_event_++];
     const auto problems = apply_event(mission_, event, limits_, vehicles_, planar_positions(world));
     if (problems.empty()) {

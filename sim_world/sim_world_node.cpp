@@ -10,12 +10,19 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "core/constants.hpp"
 #include "dds/translators.hpp"
 #include "process/provenance.hpp"
 #include "swarm_msgs/topics.hpp"
 
 namespace swarm {
 namespace {
+
+// Start barrier: how often the matches are looked at, and how long the
+// readers get to match us back once every agent matched (each side discovers
+// the other on its own; a reader not yet matched drops the first samples).
+constexpr auto kStartPollPeriod = std::chrono::milliseconds(5);
+constexpr auto kMatchBackSettle = std::chrono::milliseconds(250);
 
 using Clock = SimWorldNode::Clock;
 
@@ -125,7 +132,7 @@ bool SimWorldNode::wait_for_start(const std::atomic<bool>& stop) {
       spdlog::info("all {} agents matched, {} state readers: starting", agents, state_readers());
       // Matching is discovered by each side on its own: give the readers a
       // moment to match us back, or they drop the first samples.
-      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      std::this_thread::sleep_for(kMatchBackSettle);
       return true;
     }
     // By id: deploy/run_host.sh maps them to hosts.
@@ -142,7 +149,7 @@ bool SimWorldNode::wait_for_start(const std::atomic<bool>& stop) {
                    state_readers(), options_.min_state_readers);
       next_note += 5.0;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(kStartPollPeriod);
   }
   return false;
 }
@@ -218,8 +225,7 @@ void SimWorldNode::publish_events(const std::vector<WorldEvent>& events) {
     msg::WorldEvent m = dds::to_msg(e);
     event_writer_->write(m);
     const std::string text = dds::describe(m);
-    if (e.kind == WorldEventKind::kCollisionVehicles || e.kind == WorldEventKind::kCollisionObstacle ||
-        e.kind == WorldEventKind::kGroundImpact) {
+    if (is_collision(e.kind)) {
       ++stats_.collisions;
       spdlog::error("t={:.2f} {}", e.time, text);
     } else {
@@ -342,7 +348,7 @@ void SimWorldNode::wait_for_recorders_at_end() {
 }
 
 void SimWorldNode::log_progress() {
-  if (world_.time + 1e-9 < next_progress_) return;
+  if (world_.time + kTimeEpsilon_s < next_progress_) return;
   next_progress_ += options_.progress_interval_s;
   int active = 0, failsafe = 0;
   for (const auto& v : world_.vehicles) {
