@@ -68,6 +68,12 @@ SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
     info.lockstep(options_.clock == ClockMode::kLockstep);
     info_writer_->write(info);
   }
+  // The mission's listener and mirror before any command reader: a command
+  // can arrive while this constructor runs, and its callback mirrors the
+  // mission (publish_pending_mission).
+  mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, scenario_.vehicle_ids(),
+                                                             scenario_.world.limits);
+  mission_mirror_ = std::make_unique<MissionMirror>(*participant_, keeper_.mission());
   // One reader for every vehicle's commands (partition per vehicle, idl/swarm.idl).
   command_reader_ = std::make_unique<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>>(
       *participant_, msg::kTopicCommand, msg::kQosStreamReader,
@@ -88,9 +94,6 @@ SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
         [this](const msg::RecorderAck& a, const dds::fdds::SampleInfo& info) { on_recorder_ack(a, info.publication_handle); },
         nullptr, [this](const dds::fdds::InstanceHandle_t& w, bool alive) { on_recorder_writer(w, alive); });
   }
-  mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, scenario_.vehicle_ids(),
-                                                             scenario_.world.limits);
-  mission_mirror_ = std::make_unique<MissionMirror>(*participant_, keeper_.mission());
 }
 
 SimWorldNode::~SimWorldNode() {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -419,10 +420,6 @@ TEST(SwarmProcesses, CommandFromAnotherVehiclesPartitionIsRefused) {
 TEST(SwarmProcesses, CommandBatchCommandsOnlyItsWritersVehicles) {
   const std::string dir = scratch_dir("command_batch");
   Swarm swarm(dir, 99, scenario("paper_delta.yaml"));
-  swarm.start_sim({"--clock", "realtime", "--duration", "3", "--start-timeout", "3", "--stats", dir + "/sim_stats.json"});
-  std::vector<std::string> a{exe("agents/agent"), scenario("paper_delta.yaml"), "--ids", "2,3"};
-  for (auto& c : swarm.common()) a.push_back(c);
-  swarm.agents.push_back(std::make_unique<Process>(a, dir + "/agents_2_3.log"));
   dds::ParticipantOptions o;
   o.domain_id = 99;
   o.name = "rogue";
@@ -437,12 +434,32 @@ TEST(SwarmProcesses, CommandBatchCommandsOnlyItsWritersVehicles) {
   c.thrust(30.0);  // would throw vehicle 1 upwards
   msg::CommandBatch batch;
   std::uint64_t sequence = 0;
-  for (int i = 0; i < 1000 && swarm.sim->running(); ++i) {
+  auto write_rogue = [&] {
     c.sequence_number(++sequence);
     c.state_tick(sequence);
     batch.commands({c});
     rogue_batch.write(batch);
     rogue_two.write(c);
+  };
+  // The rogue writes from before sim_world starts, so that its commands also
+  // reach sim_world while its node is still being constructed (a command
+  // callback then must find every part it uses already made).
+  std::atomic<bool> started{false};
+  std::thread early([&] {
+    for (int i = 0; i < 3000 && !started.load(); ++i) {
+      write_rogue();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  swarm.start_sim({"--clock", "realtime", "--duration", "3", "--start-timeout", "3", "--stats", dir + "/sim_stats.json"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  started.store(true);
+  early.join();
+  std::vector<std::string> a{exe("agents/agent"), scenario("paper_delta.yaml"), "--ids", "2,3"};
+  for (auto& arg : swarm.common()) a.push_back(arg);
+  swarm.agents.push_back(std::make_unique<Process>(a, dir + "/agents_2_3.log"));
+  for (int i = 0; i < 1000 && swarm.sim->running(); ++i) {
+    write_rogue();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_EQ(swarm.sim->wait(30.0), 0) << read_text(dir + "/sim_world.log");
