@@ -12,29 +12,18 @@
 #include "core/formation.hpp"
 #include "core/formation_realisability.hpp"
 #include "core/formation_shapes.hpp"
+#include "tests/unit/shape_test_support.hpp"
 
 namespace swarm {
 namespace {
 
 using Density = ShapeOptions::Density;
 
-const std::vector<std::size_t> kCounts{2, 3, 4, 5, 6, 7, 9, 10, 12, 16, 19, 25, 37};
+using shape_test::from_distances;
+using shape_test::ids;
+using shape_test::kCounts;
+using shape_test::min_count;
 
-std::size_t min_count(const std::string& shape) { return (shape == "ring" || shape == "delta") ? 3 : 2; }
-
-std::vector<VehicleId> ids(std::size_t n, VehicleId first = 1) {
-  std::vector<VehicleId> v(n);
-  std::iota(v.begin(), v.end(), first);
-  return v;
-}
-
-Formation from_distances(const std::vector<VehicleId>& members, const std::vector<FormationEdge>& edges) {
-  Formation f;
-  f.members = members;
-  f.leader = members.front();
-  f.edges = edges;
-  return f;
-}
 
 TEST(ShapeRealisability, EveryGeneratedShapeIsRealisable) {
   for (const auto& shape : shape_names())
