@@ -8,7 +8,6 @@
 #include <iostream>
 #include <cmath>
 #include <map>
-#include <numeric>
 #include <set>
 #include <stdexcept>
 #include <string>
