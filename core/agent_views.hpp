@@ -1,0 +1,54 @@
+#pragma once
+// Per-agent views: what one vehicle's agent acts on at a tick.
+//
+// A vehicle's own state is onboard data (its autopilot): it is this tick's
+// state and the network fault model never touches it. The other vehicles'
+// states are network data: the view holds exactly the vehicles the law needs
+// (ControlLaw::needed_vehicles), each possibly from an earlier tick when its
+// link j -> i is delayed or lossy (core/link_faults.hpp). The same builder
+// serves sim_world (which publishes each view on its vehicle's topic) and the
+// in-process runner, so a lockstep run stays bit-identical to the in-process
+// reference.
+#include <cstdint>
+#include <vector>
+
+#include "core/agent_cycle.hpp"
+#include "core/control_law.hpp"
+#include "core/link_faults.hpp"
+
+namespace swarm {
+
+// Another vehicle's state as it reached this agent over the network.
+struct NeighbourEntry {
+  VehicleSnapshot vehicle;
+  std::uint64_t state_tick = 0;  // the tick this state is from (<= the view's tick)
+};
+
+struct VehicleView {
+  VehicleId self = 0;
+  std::uint64_t tick = 0;
+  bool has_own = false;                    // false: self is not in the tick's states
+  VehicleSnapshot own;                     // onboard: this tick's state, never faulted
+  std::vector<NeighbourEntry> neighbours;  // ascending id, self excluded
+  std::uint32_t neighbours_stale = 0;      // needed, but nothing within the input timeout: left out
+};
+
+// The law's `vehicles` input from a view: own state and neighbours, ascending id.
+void view_vehicles(const VehicleView& view, std::vector<VehicleSnapshot>& out);
+
+// Builds every agent's view, tick by tick. Keeps the states of the last ticks
+// a faulted link can still deliver (bounded by the input timeout).
+class ViewBuilder {
+ public:
+  // `network` faults act per link j -> i on the neighbour entries; a disabled
+  // spec gives every neighbour at the view's own tick.
+  ViewBuilder(const ControlLaw& law, const ControllerConfig& config, const LinkFaultSpec& network,
+              double period_s, double input_timeout_s);
+  // Tick k's states, every vehicle, ascending id. Once per tick, in tick order,
+  // before the views of tick k.
+  void add_tick(std::uint64_t k, const std::vector<VehicleSnapshot>& states);
+  // The view of `self` at the latest added tick; `formation` is self's local formation.
+  void view_for(VehicleId self, const LocalFormation& formation, VehicleView& out);
+};
+
+}  // namespace swarm
