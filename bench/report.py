@@ -524,6 +524,71 @@ def ablation_builds_section(runs):
     return rows
 
 
+# ------------------------------------------------------------ scale ---
+def inprocess_scale_rows(path):
+    """bench/inprocess_scale's lines: CPU microseconds per vehicle-tick by swarm size."""
+    rows = []
+    for line in read_text(path).splitlines()[1:]:
+        f = line.split()
+        if len(f) != 8:
+            continue
+        try:
+            rows.append({"scenario": f[0], "vehicles": int(f[1]), "ticks": int(f[2]),
+                         "cpu_us_per_vehicle_tick": float(f[3]), "min": float(f[4]), "max": float(f[5]),
+                         "collisions": int(f[6]), "checksum": f[7]})
+        except ValueError:
+            continue
+    if rows:
+        base = rows[0]["cpu_us_per_vehicle_tick"]
+        for r in rows:
+            r["ratio_to_smallest"] = rnd(r["cpu_us_per_vehicle_tick"] / base, 2) if base else None
+    return rows
+
+
+def cpu_us_per_agent_tick(run):
+    """CPU of every process of the run (its sampled window) per vehicle per tick, µs."""
+    s, procs = run.get("stats") or {}, run.get("processes") or {}
+    ticks, n = (s.get("states_published") or 0) - 1, run.get("vehicles") or 0
+    if ticks < 1 or not n or procs.get("all_cpu_pct_sum") is None:
+        return None
+    wall_per_tick_s = s["wall_time_s"] / ticks
+    return 1e6 * procs["all_cpu_pct_sum"] / 100.0 * wall_per_tick_s / n
+
+
+def build_label(run):
+    """run_all.sh --scale-builds prefixes each run's label with its build's label and '__'."""
+    return run["label"].split("__")[0] if "__" in run["label"] else "this"
+
+
+def scale_section(runs, realtime_runs, work):
+    """One block per build (--scale-builds), in the order the labels first appear."""
+    labels = []
+    for r in runs + realtime_runs:
+        if build_label(r) not in labels:
+            labels.append(build_label(r))
+    for name in sorted(os.listdir(os.path.join(work, "scale")) if os.path.isdir(os.path.join(work, "scale")) else []):
+        m = re.fullmatch(r"inprocess\.(.+)\.txt", name)
+        if m and m[1] not in labels:
+            labels.append(m[1])
+    blocks = []
+    for label in labels:
+        mine = [r for r in runs if build_label(r) == label]
+        mine_rt = [r for r in realtime_runs if build_label(r) == label]
+        lock = lockstep_section(mine, None)
+        for row in lock:
+            same = [r for r in mine if r["scenario"] == row["scenario"] and r["agents_per_process"] == row["agents_per_process"]]
+            row["cpu_us_per_agent_tick_median"] = rnd(median([cpu_us_per_agent_tick(r) for r in same]), 1)
+            row["start_timeouts"] = sum(1 for r in same if r.get("start_timeout"))
+            row["discovery_s_median"] = rnd(median([r.get("discovery_s") for r in same]), 2)
+        rt, _ = realtime_section(mine_rt)
+        for row in rt:
+            same = [r for r in mine_rt if r.get("vehicles") == row["vehicles"] and r["agents_per_process"] == row["agents_per_process"]]
+            row["cpu_us_per_agent_tick_median"] = rnd(median([cpu_us_per_agent_tick(r) for r in same]), 1)
+        blocks.append({"build": label,
+                       "inprocess": inprocess_scale_rows(os.path.join(work, "scale", f"inprocess.{label}.txt")),
+                       "lockstep": lock, "realtime": rt})
+    return blocks
+
 def machine(args):
     cpuinfo = read_text("/proc/cpuinfo")
     model = re.search(r"model name\s*:\s*(.*)", cpuinfo)
@@ -704,6 +769,32 @@ def markdown(doc):
                            " ".join(fmt(x) for x in a["speed_factor_runs"]), a["tick_us_median"], a["rtt_us_p50_median"],
                            a["tick_in_round_trips_median"], a["cpu_pct_sum_median"], a["rss_mb_agent_median"],
                            a["other_work_cpu_pct_median"]] for a in doc["ablation_builds"]]))
+
+    for sc in doc.get("scale") or []:
+        out.append(f"\n## The data path at scale (build '{sc['build']}')\n")
+        if sc.get("inprocess"):
+            out.append("In-process runner (one thread, every agent's law, physics, collisions, metrics), "
+                       "CPU µs per vehicle-tick, median of the runs (bench/inprocess_scale):\n")
+            out.append(table(["N", "CPU µs / vehicle-tick", "min", "max", "ratio to N = %d" % sc["inprocess"][0]["vehicles"],
+                              "collisions", "checksum"],
+                             [[r["vehicles"], r["cpu_us_per_vehicle_tick"], r["min"], r["max"], r["ratio_to_smallest"],
+                               r["collisions"], r["checksum"]] for r in sc["inprocess"]]))
+        if sc.get("lockstep"):
+            out.append("\nLockstep over DDS (deploy/run_swarm.sh):\n")
+            out.append(table(["scenario", "N", "agents/proc", "speed (median)", "runs", "start timeouts",
+                              "matched after s", "CPU µs / agent-tick", "wall ms/tick", "latency p99 ms"],
+                             [[r["scenario"], r["vehicles"], r["agents_per_process"], r["speed_factor_median"],
+                               " ".join(fmt(x) for x in r["speed_factor_runs"]), r["start_timeouts"],
+                               r["discovery_s_median"], r["cpu_us_per_agent_tick_median"], r["wall_ms_per_tick_median"],
+                               r["latency_ms_p99_median"]] for r in sc["lockstep"]]))
+        if sc.get("realtime"):
+            out.append("\nRealtime, one agent process per vehicle (100 Hz):\n")
+            out.append(table(["N", "agents/proc", "factor", "completed", "sense-to-actuate p50 / p99 / max ms",
+                              "p99 runs", "sim late ticks", "CPU µs / agent-tick", "collisions"],
+                             [[r["vehicles"], r["agents_per_process"], r["speed_factor"], f"{r['completed_runs']}/{r['runs']}",
+                               f"{fmt(r['latency_ms']['p50'], 2)} / {fmt(r['latency_ms']['p99'], 2)} / {fmt(r['latency_ms']['max'], 2)}",
+                               " ".join(fmt(x) for x in r["latency_ms_p99_runs"]), r["sim_late_ticks"],
+                               r["cpu_us_per_agent_tick_median"], r["collisions"]] for r in sc["realtime"]]))
     if doc.get("micro"):
         out.append("\n## Micro benchmarks (Google Benchmark, median)\n")
         rows = []
@@ -819,6 +910,8 @@ def main():
         "discovery": discovery_section([r for r in runs if r["section"] in ("lockstep", "realtime")]),
         "ablation": ablation_section([r for r in runs if r["section"] == "ablation"]),
         "ablation_builds": ablation_builds_section([r for r in runs if r["section"] == "ablation_builds"]),
+        "scale": scale_section([r for r in runs if r["section"] == "scale"],
+                               [r for r in runs if r["section"] == "scale_realtime"], args.work),
         "runs": [{k: v for k, v in r.items() if k not in ("processes",)} | {"processes": r.get("processes")} for r in runs],
         "work_dir": args.work,
     }

@@ -4,7 +4,7 @@
 #
 #   bench/run_all.sh [--quick] [--repeats N] [--skip-build] [--work DIR] [--only LIST] [--no-wait]
 #                    [--ablation-builds LABEL=DIR[:LAUNCHER ARGS],...]
-#                    [--hog-variants LIST] [--hog-builds LABEL=DIR,...]
+#                    [--hog-variants LIST] [--hog-builds LABEL=DIR,...] [--scale-builds LABEL=DIR,...]
 #
 # --no-wait: do not wait (up to 120 s in all) for other work on the machine to
 # calm down before each multi-process run.
@@ -28,6 +28,14 @@
 #             process) flown by each listed build (a copy of build/ with
 #             sim_world, agents, ground_station) and extra launcher arguments
 #             after ':' (e.g. base=/tmp/b0:--status-every 1): one row per change
+#   scale     the data path at swarm size: in-process CPU per vehicle-tick at
+#             10 / 100 / 1000 vehicles (build/bench/inprocess_scale); one agent
+#             process per vehicle in lockstep (grid_30, grid_100) and in
+#             realtime (grid_30, grid_100); 256 vehicles 25 per process in
+#             lockstep; CPU microseconds per agent-tick beside each speed. With
+#             --scale-builds LABEL=DIR,... every figure for each listed build
+#             (DIR/sim_world/sim_world, DIR/agents/agent, DIR/ground_station/
+#             ground_station, DIR/bench/inprocess_scale), interleaved per repeat
 #   hog       realtime N = 10 while stress-ng --cpu 2 loads both cores, without
 #             and with SCHED_FIFO for sim_world and the agents (variants: see
 #             the section): sense-to-actuate p50/p99/max and loop-period error,
@@ -40,7 +48,7 @@
 #             DIR/agents/agent), interleaved: before/after in one run
 # Discovery times come from every launch of the lockstep and realtime sections.
 #
-# DDS domains 110-129 only (113: ping-pong; 114-115: ablation over builds; 116-119: hog). Every process this script starts is stopped on
+# DDS domains 110-133 only (113: ping-pong; 114-115: ablation over builds; 116-119: hog; 130-133: scale). Every process this script starts is stopped on
 # exit (trap), also on Ctrl-C. Total run time: ~12-15 minutes (--quick: ~5);
 # --hog-variants all adds ~12.
 set -uo pipefail
@@ -53,9 +61,10 @@ REPEATS=3
 QUICK=0
 SKIP_BUILD=0
 WORK=""
-ONLY="micro,lockstep,realtime,hog,ablation"
+ONLY="micro,lockstep,realtime,hog,ablation,scale"
 ABLATION_BUILDS=""
 HOG_BUILDS=""
+SCALE_BUILDS=""
 HOG_VARIANTS=plain,fifo,fifo_batched,fifo_sim_above  # --hog-variants all: every variant of the section
 WAIT_BUDGET=120   # s, total time we may wait for other work on the machine to calm down
 
@@ -69,6 +78,7 @@ while [ $# -gt 0 ]; do
     --no-wait) WAIT_BUDGET=0; shift;;
     --ablation-builds) need_value "$@"; ABLATION_BUILDS="$2"; shift 2;;
     --hog-builds) need_value "$@"; HOG_BUILDS="$2"; shift 2;;
+    --scale-builds) need_value "$@"; SCALE_BUILDS="$2"; shift 2;;
     --hog-variants) need_value "$@"; HOG_VARIANTS="$2"; shift 2;;
     -h|--help) show_usage; exit 0;;
     *) die "unknown option '$1' (see --help)";;
@@ -179,7 +189,7 @@ scenario_ids() {  # the same parse deploy/run_swarm.sh uses
 # ------------------------------------------------------------------- build
 if [ $SKIP_BUILD -eq 0 ]; then
   log "building (make -C $BUILD -j2 micro_bench dds_ping_pong periodic_wakeup sim_world agent ground_station)"
-  make -C "$BUILD" -j2 micro_bench dds_ping_pong periodic_wakeup sim_world agent ground_station > "$WORK/build.log" 2>&1 ||
+  make -C "$BUILD" -j2 micro_bench dds_ping_pong periodic_wakeup inprocess_scale sim_world agent ground_station > "$WORK/build.log" 2>&1 ||
     { log "build failed, see $WORK/build.log"; exit 1; }
 fi
 # The build tree is shared with other work that may relink while we run: take a
@@ -187,7 +197,7 @@ fi
 # and run every benchmark from it.
 SNAP="$WORK/bin"
 for exe in sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench bench/dds_ping_pong \
-    bench/periodic_wakeup; do
+    bench/periodic_wakeup bench/inprocess_scale; do
   for _ in $(seq 60); do [ -x "$BUILD/$exe" ] && break; sleep 1; done  # a relink in progress
   [ -x "$BUILD/$exe" ] || { log "$BUILD/$exe missing"; exit 1; }
   mkdir -p "$SNAP/$(dirname "$exe")"
@@ -195,7 +205,7 @@ for exe in sim_world/sim_world agents/agent ground_station/ground_station bench/
 done
 cp -p "$BUILD/CMakeCache.txt" "$SNAP/" 2>/dev/null
 ( cd "$SNAP" && sha256sum sim_world/sim_world agents/agent ground_station/ground_station bench/micro_bench bench/dds_ping_pong \
-    bench/periodic_wakeup > binaries.sha256 )
+    bench/periodic_wakeup bench/inprocess_scale > binaries.sha256 )
 BUILD="$SNAP"
 LOAD_START="$(cut -d' ' -f1-3 /proc/loadavg)"
 T_START=$(now)
@@ -491,6 +501,38 @@ if want ablation && [ -n "$ABLATION_BUILDS" ]; then
       run_swarm_once ablation_builds paper_delta lockstep "${DL_ABL:-30}" 114 1 "${label}__paper_delta_p1_r$r" "$bdir" $args
       # shellcheck disable=SC2086
       run_swarm_once ablation_builds grid_30 lockstep "${DL_ABL30:-10}" 115 30 "${label}__grid_30_p30_r$r" "$bdir" $args
+    done
+  done
+fi
+
+# ------------------------------------------------------------------- scale
+# The data path at swarm size (docs/performance.md "The data path at scale").
+# The 256- and 1000-vehicle grids are generated into the work directory
+# (bench/make_grid_scenarios.py; the shipped scenarios stop at grid_100).
+if want scale; then
+  SCALE_SCEN="$WORK/scale/scenarios"
+  mkdir -p "$SCALE_SCEN"
+  python3 "$ROOT/bench/make_grid_scenarios.py" --counts 10,100,256,1000 --directory "$SCALE_SCEN" > /dev/null ||
+    die "cannot write the scale scenarios into $SCALE_SCEN"
+  IFS=, read -r -a SCB <<< "${SCALE_BUILDS:-this=$BUILD}"
+  log "in-process CPU per vehicle-tick at 10 / 100 / 1000 vehicles ($REPEATS runs each, medians; builds ${SCALE_BUILDS:-this})"
+  for item in "${SCB[@]}"; do
+    sl="${item%%=*}"; sb="${item#*=}"
+    quiet_wait
+    "$sb/bench/inprocess_scale" --seconds 1 --repeats "$REPEATS" "$SCALE_SCEN"/grid_{10,100,1000}.yaml \
+      > "$WORK/scale/inprocess.$sl.txt" 2> "$WORK/scale/inprocess.$sl.log" ||
+      log "  $sl: inprocess_scale failed (see $WORK/scale/inprocess.$sl.log)"
+  done
+  if [ $QUICK -eq 1 ]; then DS=(5 3 3 6); else DS=(10 5 5 10); fi
+  log "one agent process per vehicle and 256 vehicles grouped ($REPEATS runs each)"
+  for r in $(seq "$REPEATS"); do
+    for item in "${SCB[@]}"; do
+      sl="${item%%=*}"; sb="${item#*=}"
+      run_swarm_once scale grid_30 lockstep "${DS[0]}" 130 1 "${sl}__grid_30_p1_r$r" "$sb"
+      run_swarm_once scale grid_100 lockstep "${DS[1]}" 131 1 "${sl}__grid_100_p1_r$r" "$sb"
+      SCEN="$SCALE_SCEN" run_swarm_once scale grid_256 lockstep "${DS[2]}" 132 25 "${sl}__grid_256_p25_r$r" "$sb"
+      RT_BIN="$sb" launch_realtime grid_30 1 "${DS[3]}" 133 "${sl}__rt_grid_30_p1_r$r" 1 "" scale_realtime
+      RT_BIN="$sb" launch_realtime grid_100 1 "${DS[3]}" 130 "${sl}__rt_grid_100_p1_r$r" 1 "" scale_realtime
     done
   done
 fi
