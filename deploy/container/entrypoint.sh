@@ -3,6 +3,17 @@
 # A scenario given by bare name (paper_delta.yaml) is taken from the image's
 # /opt/quadswarm/scenarios when no such file is in the working directory.
 # SWARM_TRANSPORT defaults to lan in the image (UDP only, no /dev/shm needed).
+#
+# In a Docker swarm service (deploy/stack_for.sh) two more variables apply:
+#   SWARM_AGENT_GROUPS + SWARM_TASK_SLOT   `agent` without --ids flies group number
+#       SWARM_TASK_SLOT (the engine's {{.Task.Slot}}, 1-based) of SWARM_AGENT_GROUPS
+#       (groups separated by spaces, e.g. "1,2 3,4"); a slot with no group exits 0
+#       with one line, so the engine does not restart it
+#   SWARM_SECURITY_ROOT   with SWARM_AGENT_GROUPS: --security ROOT/agent_<ids> (the
+#       credentials the stack mounted there as secrets)
+#   `recorder ARGS...`    ground_station record ARGS --run-dir /runs/attempt-N, N one more
+#       than the attempts in /runs; /runs/attempts.log gets a line per attempt (and
+#       says when the previous attempt ended without a summary.json: killed)
 set -e
 usage() {
   cat <<'TXT'
@@ -11,6 +22,7 @@ usage: docker run IMAGE PROGRAM [ARGS...]   (the image's entrypoint.sh)
   sim_world SCENARIO [options]        the simulator (sim_world --help)
   agent SCENARIO --ids N [options]    one agent process (agent --help)
   ground_station COMMAND [options]    recorder / mission injection (ground_station --help)
+  recorder SCENARIO [record options]  ground_station record into /runs/attempt-N (swarm services)
   discovery-server [-i ID -l IP -p PORT]   a Fast DDS Discovery Server (default -i 0 -l 0.0.0.0 -p 11811)
   scenarios                           list the scenarios in the image
 TXT
@@ -18,7 +30,30 @@ TXT
 [ $# -ge 1 ] || { usage; exit 2; }
 program="$1"; shift
 case "$program" in
-  sim_world|agent|ground_station) ;;
+  sim_world|ground_station) ;;
+  agent)
+    if [ -n "${SWARM_AGENT_GROUPS:-}" ] && [ -n "${SWARM_TASK_SLOT:-}" ]; then
+      # shellcheck disable=SC2086  # the groups are words
+      n_groups=$(echo $SWARM_AGENT_GROUPS | wc -w)
+      if [ "$SWARM_TASK_SLOT" -gt "$n_groups" ]; then
+        echo "entrypoint: task slot $SWARM_TASK_SLOT has no vehicles: the scenario has $n_groups agent group(s), scale the service to $n_groups" >&2
+        exit 0
+      fi
+      # shellcheck disable=SC2086
+      ids=$(echo $SWARM_AGENT_GROUPS | tr ' ' '\n' | sed -n "${SWARM_TASK_SLOT}p")
+      set -- "$@" --ids "$ids"
+      [ -z "${SWARM_SECURITY_ROOT:-}" ] || set -- "$@" --security "$SWARM_SECURITY_ROOT/agent_$ids"
+    fi;;
+  recorder)
+    mkdir -p /runs
+    attempt=$(( $(find /runs -maxdepth 1 -name 'attempt-*' -type d | wc -l) + 1 ))
+    previous="/runs/attempt-$((attempt - 1))"
+    if [ -d "$previous" ] && [ ! -e "$previous/summary.json" ]; then
+      echo "$(date -u +%FT%TZ) attempt-$((attempt - 1)) ended without summary.json (the recorder was killed or failed)" >> /runs/attempts.log
+    fi
+    echo "$(date -u +%FT%TZ) attempt-$attempt started on $(hostname)" >> /runs/attempts.log
+    program=ground_station
+    set -- record "$@" --run-dir "/runs/attempt-$attempt";;
   discovery-server|discovery_server)
     [ $# -gt 0 ] || set -- -i 0 -l 0.0.0.0 -p 11811
     exec /opt/quadswarm/bin/fast-discovery-server "$@";;
