@@ -170,7 +170,8 @@ $(constraint "$AGENTS_ON")
   recorder:
     <<: *swarm
     environment:
-      <<: *env$( [ -z "$SECURITY" ] || printf '\n      SWARM_SECURITY: /run/quadswarm/security/ground_station')
+      <<: *env
+      SWARM_NODE: "{{.Node.Hostname}}"$( [ -z "$SECURITY" ] || printf '\n      SWARM_SECURITY: /run/quadswarm/security/ground_station')
     configs: [{source: scenario, target: $IN_CONTAINER, mode: 0444}]
     volumes: [runs:/runs]
     command: [recorder, $IN_CONTAINER, --duration, "$DURATION", --until-settled, --quiet, --idle-timeout, "30"]

@@ -12,8 +12,9 @@
 #   SWARM_SECURITY_ROOT   with SWARM_AGENT_GROUPS: --security ROOT/agent_<ids> (the
 #       credentials the stack mounted there as secrets)
 #   `recorder ARGS...`    ground_station record ARGS --run-dir /runs/attempt-N, N one more
-#       than the attempts in /runs; /runs/attempts.log gets a line per attempt (and
-#       says when the previous attempt ended without a summary.json: killed)
+#       than the attempts in /runs; /runs/attempts.log gets a line per attempt, naming
+#       the node (SWARM_NODE, the stack's {{.Node.Hostname}}), and says when the
+#       previous attempt ended without a summary.json (killed)
 set -e
 usage() {
   cat <<'TXT'
@@ -51,7 +52,7 @@ case "$program" in
     if [ -d "$previous" ] && [ ! -e "$previous/summary.json" ]; then
       echo "$(date -u +%FT%TZ) attempt-$((attempt - 1)) ended without summary.json (the recorder was killed or failed)" >> /runs/attempts.log
     fi
-    echo "$(date -u +%FT%TZ) attempt-$attempt started on $(hostname)" >> /runs/attempts.log
+    echo "$(date -u +%FT%TZ) attempt-$attempt started on ${SWARM_NODE:-$(hostname)}" >> /runs/attempts.log
     program=ground_station
     set -- record "$@" --run-dir "/runs/attempt-$attempt";;
   discovery-server|discovery_server)

@@ -3,7 +3,7 @@
 # container image and compose. Shell scripts: they skip with the reason
 # printed (exit 77, reported by ctest as Skipped) where they cannot run (not
 # root, no namespaces, no Docker daemon), never pass silently.
-# DDS domain ids 219-232 (219-227 taken; 229: tests/mcap; deploy/measure_discovery.sh uses 230).
+# DDS domain ids 219-232 (219-227 taken; 228, 231, 232: the stack tests below; 229: tests/mcap; deploy/measure_discovery.sh uses 230).
 set(SWARM_DEPLOY_TESTS
   "netns_three_hosts\;219\;three_hosts"
   "netns_shared_ip_private_shm\;220\;shared_ip"
@@ -26,3 +26,17 @@ set_tests_properties(deploy_netns_link_cut PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME deploy_container_compose_paper_delta COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_container.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 225)
 set_tests_properties(deploy_container_compose_paper_delta PROPERTIES LABELS deploy SKIP_RETURN_CODE 77 TIMEOUT 900)
+# The swarm as a Docker swarm stack (deploy/stack_for.sh) on dockerd engines in
+# network namespaces (tests/deploy/test_stack.sh). Each stack's DDS traffic
+# stays on an internal overlay inside the test's own namespaces; the domain id
+# also names those namespaces (qsk<domain>-h<i>). Serial: several engines and
+# a realtime case on 2 cores. The multinode lockstep and lockstep_kill cases
+# are run by hand (docs/deployment.md, "Docker Swarm"); restart already places
+# the agents on two worker engines.
+foreach(entry "lockstep\;228" "security\;231" "restart\;232")
+  list(GET entry 0 case)
+  list(GET entry 1 domain)
+  add_test(NAME deploy_stack_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_stack.sh
+           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${domain} ${case})
+  set_tests_properties(deploy_stack_${case} PROPERTIES LABELS deploy SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+endforeach()
