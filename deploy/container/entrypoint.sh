@@ -13,8 +13,9 @@
 #       credentials the stack mounted there as secrets)
 #   `recorder ARGS...`    ground_station record ARGS --run-dir /runs/attempt-N, N one more
 #       than the attempts in /runs; /runs/attempts.log gets a line per attempt, naming
-#       the node (SWARM_NODE, the stack's {{.Node.Hostname}}), and says when the
-#       previous attempt ended without a summary.json (killed)
+#       the node (SWARM_NODE, the stack's {{.Node.Hostname}}) and its exit code, and
+#       says when the previous attempt ended without a summary.json (killed); a run
+#       that ended (exit 0, 3 or 5) exits 0, so that the engine does not restart it
 set -e
 usage() {
   cat <<'TXT'
@@ -53,8 +54,7 @@ case "$program" in
       echo "$(date -u +%FT%TZ) attempt-$((attempt - 1)) ended without summary.json (the recorder was killed or failed)" >> /runs/attempts.log
     fi
     echo "$(date -u +%FT%TZ) attempt-$attempt started on ${SWARM_NODE:-$(hostname)}" >> /runs/attempts.log
-    program=ground_station
-    set -- record "$@" --run-dir "/runs/attempt-$attempt";;
+    set -- "$@" --run-dir "/runs/attempt-$attempt";;
   discovery-server|discovery_server)
     [ $# -gt 0 ] || set -- -i 0 -l 0.0.0.0 -p 11811
     exec /opt/quadswarm/bin/fast-discovery-server "$@";;
@@ -62,6 +62,18 @@ case "$program" in
   -h|--help|help) usage; exit 0;;
   *) echo "entrypoint: unknown program '$program'" >&2; usage >&2; exit 2;;
 esac
+# A Discovery Server or peer given by name (a swarm service's DNS name) may not
+# resolve yet when the other services start: wait for it up to
+# SWARM_SERVER_WAIT_S (default 30) rather than exit and be restarted.
+for server in $(echo "${SWARM_DISCOVERY_SERVER:-},${SWARM_PEERS:-}" | tr ',' ' '); do
+  name="${server%:*}"
+  case "$name" in *[!0-9.]*) ;; *) continue;; esac
+  waited=0
+  until getent hosts "$name" > /dev/null; do
+    [ "$waited" -lt "${SWARM_SERVER_WAIT_S:-30}" ] || break
+    sleep 1; waited=$((waited + 1))
+  done
+done
 # Resolve bare scenario names.
 n=$#
 while [ "$n" -gt 0 ]; do
@@ -71,4 +83,18 @@ while [ "$n" -gt 0 ]; do
   esac
   set -- "$@" "$a"
 done
+# The recorder: a run that ended (0 settled, 3 not settled by --duration, 5
+# incomplete lockstep record) is over: exit 0, so that the engine does not start
+# another attempt; summary.json and attempts.log keep the outcome. Anything else
+# (a runtime error) keeps its code, and the engine restarts the recorder.
+run_recorder() {
+  /opt/quadswarm/bin/ground_station record "$@" &
+  child=$!
+  trap 'kill -TERM "$child" 2>/dev/null' TERM INT
+  rc=0; wait "$child" || rc=$?
+  if kill -0 "$child" 2>/dev/null; then rc=0; wait "$child" || rc=$?; fi   # woken by the trap
+  echo "$(date -u +%FT%TZ) attempt-$attempt ended with exit code $rc" >> /runs/attempts.log
+  case "$rc" in 0|3|5) exit 0;; *) exit "$rc";; esac
+}
+[ "$program" != recorder ] || run_recorder "$@"
 exec "/opt/quadswarm/bin/$program" "$@"
