@@ -19,8 +19,9 @@
 #                 the image's user only; settles at the same time; no key in the image
 #   drain         three engines, realtime: the worker with two agents drained at t = 15 s; the
 #                 engine moves them to the other worker, they rejoin, the formation re-settles
-#   lockstep_kill one engine, lockstep: an agent container killed mid-run; the simulator waits
-#                 --answer-timeout, flies on without it, and the restarted agent rejoins
+#   lockstep_kill one engine, lockstep: an agent container killed mid-run and replaced by the
+#                 engine within --answer-timeout: the simulator waits, the run is the reference
+#                 run (65.97 s); with --answer-timeout 1: lost, flown on without it, rejoined
 set -uo pipefail
 BUILD="$(cd "$1" && pwd)"; SRC="$(cd "$2" && pwd)"; DOMAIN="$3"; CASE="$4"
 . "$SRC/deploy/container/swarm_engines.sh"
@@ -119,7 +120,7 @@ case "$CASE" in
     "$SRC/deploy/make_pki.sh" "$SCEN" "$OUT/pki" > "$OUT/pki.log" 2>&1 || { cat "$OUT/pki.log"; fail "make_pki.sh"; }
     [ "$(stat -c %u:%a "$OUT/pki/agent_2/key.pem")" = 0:600 ] || fail "make_pki.sh's key is not root's, mode 600: the test would not show that no chown is needed"
     deploy --security "$OUT/pki"
-    wait_running 6
+    wait_running 5   # no Discovery Server: unicast peers (deploy/stack_for.sh)
     cid=$(on_engine 1 ps -q --filter "name=${STACK}_agents.2.")
     perms=$(on_engine 1 exec "$cid" stat -c '%u %a' /run/quadswarm/security/agent_2/key.pem) || fail "no key.pem in agent 2's container"
     [ "$perms" = "10001 400" ] || fail "agent 2's key.pem is '$perms' (uid mode), want '10001 400'"
@@ -213,22 +214,50 @@ case "$CASE" in
     echo "PASS: drained node's agents moved and rejoined; settled at $(settled_at "$SUMMARY") s"
     ;;
   lockstep_kill)
+    # Mid-run: states.csv past ~300 kB is t = 8 s. Lockstep flies paper_delta at ~20x real
+    # time here, faster than a docker kill's round trip, so the container's init (its PID 1)
+    # gets the SIGKILL from this shell: the engine sees the container die (exit 137) alike.
+    kill_agent_2_mid_run() {
+      wait_running 6
+      local cid pid
+      # (A task started before the Discovery Server's name resolves exits 2 and is
+      # replaced: take the container that runs now, and its pid.)
+      for _ in $(seq 60); do
+        cid=$(on_engine 1 ps -q --filter "name=${STACK}_agents.2.")
+        pid=$([ -n "$cid" ] && on_engine 1 inspect -f '{{.State.Pid}}' "$cid" 2>/dev/null)
+        [ -n "$pid" ] && [ "$pid" != 0 ] && break
+        sleep 0.5
+      done
+      [ -n "$pid" ] && [ "$pid" != 0 ] || fail "no running container of agent 2"
+      for _ in $(seq 1200); do [ "$(stat -c %s "$RUNS/attempt-1/states.csv" 2>/dev/null || echo 0)" -gt 300000 ] && break; sleep 0.05; done
+      kill -KILL "$pid" || fail "kill -9 of agent 2's container (pid $pid)"
+      wait_recorder 400
+      sim_log=$(on_engine 1 service logs --raw "${STACK}_sim_world" 2>&1)
+      [ "$(on_engine 1 service ps "${STACK}_agents" --filter name="${STACK}_agents.2" --format '{{.ID}}' | wc -l)" -ge 2 ] \
+        || fail "the engine did not replace agent 2's task"
+    }
+    # 1. The default --answer-timeout (10 s) outlasts the engine's restart: the simulator
+    #    waits for the replacement, which answers the same tick; the run is the reference run.
     deploy
-    wait_running 6
-    # Mid-run: states.csv past ~300 kB is t = 8 s (lockstep flies paper_delta at ~25x real
-    # time here; killed at tick 0, the engine's replacement answered tick 0 within the timeout).
-    for _ in $(seq 1200); do [ "$(stat -c %s "$RUNS/attempt-1/states.csv" 2>/dev/null || echo 0)" -gt 300000 ] && break; sleep 0.05; done
-    cid=$(on_engine 1 ps -q --filter "name=${STACK}_agents.2.")
-    on_engine 1 kill "$cid" >/dev/null || fail "docker kill of agent 2's container"
-    wait_recorder 400
+    kill_agent_2_mid_run
+    echo "$sim_log" | grep -q 'agent 2 did not answer' && fail "agent 2 was declared lost: its replacement took longer than --answer-timeout"
+    t=$(settled_at "$SUMMARY")
+    [ "$t" = "$PAPER_SETTLED_AT" ] || fail "killed and replaced within the answer timeout, the run settled at $t s, not $PAPER_SETTLED_AT s"
+    echo "PASS: lockstep, agent 2 killed mid-run and replaced by the engine within --answer-timeout: the simulator waited; settled at $t s, the reference"
+    cp -r "$RUNS" "$OUT/runs_waited"
+    on_engine 1 stack rm "$STACK" >/dev/null
+    for _ in $(seq 120); do [ -z "$(on_engine 1 ps -aq --filter label=com.docker.stack.namespace="$STACK")" ] && break; sleep 0.5; done
+    # 2. --answer-timeout 1, shorter than the restart: lost, flown on without, rejoined.
+    #    Without the agent the simulator flies the rest of 120 s in ~3 s wall, before the
+    #    replacement is up: 600 s of simulated time leave it the time to rejoin.
+    deploy --answer-timeout 1 --duration 600
+    kill_agent_2_mid_run
     copy_runs
-    sim_log=$(on_engine 1 service logs --raw "${STACK}_sim_world" 2>&1)
     lost=$(echo "$sim_log" | grep -m1 'agent 2 did not answer') || fail "sim_world never declared agent 2 lost"
-    echo "$lost"
-    rejoined=$(echo "$sim_log" | grep -m1 'agent 2 answered again') || fail "the restarted agent 2 never answered: no rejoin"
-    echo "$rejoined"
+    rejoined=$(echo "$sim_log" | grep -m1 'agent 2 answered again') || fail "the replacement agent 2 never answered: no rejoin"
     grep -q '"collisions": 0' "$SUMMARY" || fail "collisions"
-    echo "PASS: lockstep with agent 2 killed: waited --answer-timeout, flew on without it, the restarted agent rejoined; $(grep -o '"settled": [a-z]*' "$SUMMARY"), settled_at $(settled_at "$SUMMARY") s (not the reference: the run lost agent 2 for a while)"
+    echo "$lost"; echo "$rejoined"
+    echo "PASS: lockstep, --answer-timeout 1: agent 2 lost, the run flew on without it, the replacement rejoined; $(grep -o '"settled": [a-z]*' "$SUMMARY"), settled_at $(settled_at "$SUMMARY") s"
     ;;
 esac
 cleanup_stack
