@@ -33,7 +33,8 @@ set_tests_properties(deploy_container_compose_paper_delta PROPERTIES LABELS depl
 # a realtime case on 2 cores. The multinode lockstep and lockstep_kill cases
 # are run by hand (docs/deployment.md, "Docker Swarm"); restart already places
 # the agents on two worker engines.
-foreach(entry "lockstep\;228" "security\;231" "restart\;232")
+set(SWARM_STACK_TESTS "lockstep\;228" "security\;231" "restart\;232")
+foreach(entry ${SWARM_STACK_TESTS})
   list(GET entry 0 case)
   list(GET entry 1 domain)
   add_test(NAME deploy_stack_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_stack.sh
