@@ -236,22 +236,30 @@ case "$CASE" in
       [ "$(on_engine 1 service ps "${STACK}_agents" --filter name="${STACK}_agents.2" --format '{{.ID}}' | wc -l)" -ge 2 ] \
         || fail "the engine did not replace agent 2's task"
     }
-    # 1. The default --answer-timeout (10 s) outlasts the engine's restart: the simulator
-    #    waits for the replacement, which answers the same tick; the run is the reference run.
-    deploy
+    # 1. An --answer-timeout (60 s) that outlasts the engine's restart (5-19 s here, beside
+    #    the default 10 s): the simulator waits for the replacement, which answers the same
+    #    tick; the run is the reference run.
+    deploy --answer-timeout 60
     kill_agent_2_mid_run
-    echo "$sim_log" | grep -q 'agent 2 did not answer' && fail "agent 2 was declared lost: its replacement took longer than --answer-timeout"
+    echo "$sim_log" | grep -q 'agent 2 did not answer' && fail "agent 2 was declared lost: its replacement took longer than --answer-timeout 60"
     t=$(settled_at "$SUMMARY")
     [ "$t" = "$PAPER_SETTLED_AT" ] || fail "killed and replaced within the answer timeout, the run settled at $t s, not $PAPER_SETTLED_AT s"
     echo "PASS: lockstep, agent 2 killed mid-run and replaced by the engine within --answer-timeout: the simulator waited; settled at $t s, the reference"
+    echo "$sim_log" | grep -E '^\[.*t= *(10|20|30)\.00 ' | cut -d' ' -f1-5
     cp -r "$RUNS" "$OUT/runs_waited"
     on_engine 1 stack rm "$STACK" >/dev/null
     for _ in $(seq 120); do [ -z "$(on_engine 1 ps -aq --filter label=com.docker.stack.namespace="$STACK")" ] && break; sleep 0.5; done
     # 2. --answer-timeout 1, shorter than the restart: lost, flown on without, rejoined.
-    #    Without the agent the simulator flies the rest of 120 s in ~3 s wall, before the
-    #    replacement is up: 600 s of simulated time leave it the time to rejoin.
-    deploy --answer-timeout 1 --duration 600
+    #    Without the agent the simulator flies on at ~45x real time, and the engine's
+    #    replacement took 12-19 s to start here: 3000 s of simulated time (~70 s wall)
+    #    leave it the time to rejoin. The simulator's end, not the recorder's, ends this part.
+    deploy --answer-timeout 1 --duration 3000
     kill_agent_2_mid_run
+    for _ in $(seq 300); do
+      on_engine 1 service ps "${STACK}_sim_world" --format '{{.CurrentState}}' | grep -q '^Complete' && break
+      sleep 1
+    done
+    sim_log=$(on_engine 1 service logs --raw "${STACK}_sim_world" 2>&1)
     copy_runs
     lost=$(echo "$sim_log" | grep -m1 'agent 2 did not answer') || fail "sim_world never declared agent 2 lost"
     rejoined=$(echo "$sim_log" | grep -m1 'agent 2 answered again') || fail "the replacement agent 2 never answered: no rejoin"
