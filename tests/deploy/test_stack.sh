@@ -245,7 +245,7 @@ case "$CASE" in
     t=$(settled_at "$SUMMARY")
     [ "$t" = "$PAPER_SETTLED_AT" ] || fail "killed and replaced within the answer timeout, the run settled at $t s, not $PAPER_SETTLED_AT s"
     echo "PASS: lockstep, agent 2 killed mid-run and replaced by the engine within --answer-timeout: the simulator waited; settled at $t s, the reference"
-    echo "$sim_log" | grep -E '^\[.*t= *(10|20|30)\.00 ' | cut -d' ' -f1-5
+    echo "$sim_log" | grep -E 't= *(10|20|30)[.]00 /' | cut -c1-100
     cp -r "$RUNS" "$OUT/runs_waited"
     on_engine 1 stack rm "$STACK" >/dev/null
     for _ in $(seq 120); do [ -z "$(on_engine 1 ps -aq --filter label=com.docker.stack.namespace="$STACK")" ] && break; sleep 0.5; done
