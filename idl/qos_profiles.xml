@@ -5,7 +5,8 @@
   (transports, discovery) are configured in dds/participant.cpp because they
   depend on the command line (transport choice, fault injection, peers).
 
-  Streams (swarm/state, swarm/command, swarm/agent_status):
+  Streams (swarm/state, swarm/vehicle_<id>/view and /command,
+  swarm/command_batch, swarm/agent_status):
     best-effort, keep-last, volatile. A control loop wants the newest sample;
     a retransmitted old state is worse than none. The recorder, which wants
     every tick, reads swarm/state_batch instead (swarm_batch_*: reliable). Liveliness AUTOMATIC with a
@@ -104,6 +105,45 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+    </data_reader>
+
+    <!-- The per-vehicle topics (swarm/vehicle_<id>/view and /command) and
+         swarm/command_batch: the stream QoS (best-effort, volatile, liveliness
+         AUTOMATIC 1 s), keep-last 1: each side wants the newest sample only.
+         DYNAMIC_REUSABLE: payloads are allocated at a sample's own size and
+         reused, not reserved at the type's bound (a VehicleView of
+         kVehiclesMax neighbours is ~0.5 MB, and sim_world holds one writer per
+         vehicle). -->
+    <data_writer profile_name="swarm_vehicle_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="swarm_vehicle_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec><nanosec>0</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
     </data_reader>
 
     <data_reader profile_name="swarm_batch_reader">

@@ -2,6 +2,14 @@
 
 namespace swarm::msg {
 
+std::string vehicle_view_topic(std::uint32_t vehicle_id) {
+  return kTopicVehiclePrefix + std::to_string(vehicle_id) + kTopicViewSuffix;
+}
+
+std::string vehicle_command_topic(std::uint32_t vehicle_id) {
+  return kTopicVehiclePrefix + std::to_string(vehicle_id) + kTopicCommandSuffix;
+}
+
 std::string command_partition(std::uint32_t vehicle_id) { return kCommandPartitionPrefix + std::to_string(vehicle_id); }
 
 std::uint32_t vehicle_of_command_partition(const std::string& partition) {
