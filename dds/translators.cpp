@@ -60,6 +60,31 @@ std::vector<VehicleSnapshot> snapshots_from_msg(const msg::SwarmState& s) {
   return out;
 }
 
+void to_msg(const VehicleView& view, msg::VehicleView& out) {
+  out.own(to_msg(view.own.id, view.own.state, view.own.mode));
+  auto& neighbours = out.neighbours();
+  neighbours.resize(view.neighbours.size());
+  for (std::size_t i = 0; i < view.neighbours.size(); ++i) {
+    const NeighbourEntry& n = view.neighbours[i];
+    neighbours[i].state(to_msg(n.vehicle.id, n.vehicle.state, n.vehicle.mode));
+    neighbours[i].state_tick(n.state_tick);
+  }
+  out.neighbours_stale(view.neighbours_stale);
+}
+
+void from_msg(const msg::VehicleView& m, VehicleView& out) {
+  out.self = m.own().vehicle_id();
+  out.tick = m.tick();
+  out.has_own = true;
+  out.own = from_msg(m.own());
+  out.neighbours.resize(m.neighbours().size());
+  for (std::size_t i = 0; i < m.neighbours().size(); ++i) {
+    out.neighbours[i].vehicle = from_msg(m.neighbours()[i].state());
+    out.neighbours[i].state_tick = m.neighbours()[i].state_tick();
+  }
+  out.neighbours_stale = m.neighbours_stale();
+}
+
 void to_msg(const QuadInput& in, msg::ControlCommand& out) {
   out.thrust(in.thrust);
   out.tau_theta(in.tau_theta);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/agent_views.hpp"
 #include "core/formation.hpp"
 #include "core/mission.hpp"
 #include "core/vehicle_snapshot.hpp"
@@ -24,6 +25,13 @@ VehicleMode from_msg(msg::VehicleMode mode);
 msg::VehicleState to_msg(VehicleId id, const QuadState& state, VehicleMode mode);
 VehicleSnapshot from_msg(const msg::VehicleState& state);
 std::vector<VehicleSnapshot> snapshots_from_msg(const msg::SwarmState& state);
+
+// A view's own state, neighbours and stale count (the header fields are the
+// publisher's: tick, times, revisions, pace). `out` is reused, so a tick's
+// conversion allocates nothing once the sequences have grown.
+void to_msg(const VehicleView& view, msg::VehicleView& out);
+// The agent's side: self from own.vehicle_id, tick from the header.
+void from_msg(const msg::VehicleView& view, VehicleView& out);
 
 void to_msg(const QuadInput& input, msg::ControlCommand& out);  // fills the four inputs only
 QuadInput from_msg(const msg::ControlCommand& command);

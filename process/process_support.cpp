@@ -8,11 +8,13 @@
 #include <sstream>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include "core/scenario.hpp"
 #include "dds/security.hpp"
 #include "process/provenance.hpp"
+#include "swarm_msgs/swarm.h"
 
 namespace swarm::process {
 namespace {
@@ -212,9 +214,19 @@ void setup_logging(const std::string& process_name, const std::string& level) {
 
 Scenario load_scenario_for_dds(const std::string& path) {
   Scenario scenario = load_scenario(path);
-  if (scenario.vehicles.size() > kMaxVehiclesOverDds)
-    throw ScenarioError("vehicles: at most " + std::to_string(kMaxVehiclesOverDds) + " vehicles over DDS (the SwarmState bound in idl/swarm.idl; got " +
+  if (scenario.vehicles.size() > msg::kVehiclesMax)
+    throw ScenarioError("vehicles: at most " + std::to_string(msg::kVehiclesMax) +
+                        " vehicles over DDS (kVehiclesMax in idl/swarm.idl; got " +
                         std::to_string(scenario.vehicles.size()) + "; the in-process runner takes more)");
+  auto check_edges = [](const Formation& f, const std::string& where) {
+    if (f.edges.size() > msg::kFormationEdgesMax)
+      throw ScenarioError(where + ": at most " + std::to_string(msg::kFormationEdgesMax) +
+                          " formation edges over DDS (kFormationEdgesMax in idl/swarm.idl; got " +
+                          std::to_string(f.edges.size()) + ")");
+  };
+  check_edges(scenario.formation, "formation");
+  for (const TimelineEvent& e : scenario.timeline)
+    if (e.formation) check_edges(*e.formation, "timeline formation at t=" + fmt::format("{:g}", e.time));
   return scenario;
 }
 

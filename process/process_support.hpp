@@ -74,14 +74,12 @@ void setup_logging(const std::string& process_name, const std::string& level);
 // any other exception -> its message and 1.
 int run_guarded(const std::function<int()>& body);
 
-// The most vehicles one swarm/state sample carries: the bound of
-// SwarmState.vehicles in idl/swarm.idl. The in-process runner and the
-// campaign take more; a process that talks DDS does not.
-constexpr std::size_t kMaxVehiclesOverDds = 256;
-
 // load_scenario for a process on DDS (sim_world, agent): throws ScenarioError
-// ("vehicles: at most 256 vehicles over DDS ...", exit 2 through run_guarded)
-// for a scenario the wire types cannot carry.
+// ("vehicles: at most 4096 vehicles over DDS ...", exit 2 through run_guarded)
+// for a scenario the wire types cannot carry: more vehicles than
+// msg::kVehiclesMax, or a formation (the initial one or the timeline's) with
+// more edges than msg::kFormationEdgesMax. The in-process runner and the
+// campaign take more.
 Scenario load_scenario_for_dds(const std::string& path);
 
 // Installs SIGINT/SIGTERM handlers that set the returned flag (async-signal-safe).

@@ -169,24 +169,24 @@ TEST(BadInput, UnknownAgentIdIsAUsageError) {
   EXPECT_TRUE(contains(out, "vehicle 9 is not in scenario")) << out;
 }
 
-// More vehicles than one swarm/state sample carries (SwarmState's bound in
+// More vehicles than the wire types carry (kVehiclesMax = 4096 in
 // idl/swarm.idl): the parser and the in-process runner take them
 // (test_swarm_scale), the DDS processes refuse them with one line, exit 2.
 TEST(BadInput, MoreVehiclesThanTheWireCarriesIsRefusedByTheDdsProcesses) {
   const std::string dir = scratch_dir("over_the_wire_bound");
-  const std::string path = dir + "/vehicles_300.yaml";
+  const std::string path = dir + "/vehicles_4097.yaml";
   {
     std::ofstream file(path);
-    file << "name: vehicles_300\nworld: {limits: {x: [-60, 60], y: [-60, 60], z: [0, 20]}}\nvehicles:\n";
-    for (int k = 0; k < 300; ++k) file << "  - {id: " << k + 1 << ", position: [" << -(k / 18) * 2.6 << ", " << (k % 18) * 2.6 << ", 0]}\n";
+    file << "name: vehicles_4097\nworld: {limits: {x: [-200, 20], y: [-20, 200], z: [0, 20]}}\nvehicles:\n";
+    for (int k = 0; k < 4097; ++k) file << "  - {id: " << k + 1 << ", position: [" << -(k / 65) * 2.6 << ", " << (k % 65) * 2.6 << ", 0]}\n";
     file << "formation: {members: [1, 2, 3], leader: 1, shape: delta, spacing: 2.6}\n";
   }
   const auto [sim_code, sim_out] = run({exe("sim_world/sim_world"), path, "--domain", "180"}, dir, "sim_world");
   EXPECT_EQ(sim_code, 2) << sim_out;
-  EXPECT_TRUE(contains(sim_out, "at most 256 vehicles over DDS")) << sim_out;
+  EXPECT_TRUE(contains(sim_out, "at most 4096 vehicles over DDS")) << sim_out;
   const auto [agent_code, agent_out] = run({exe("agents/agent"), path, "--id", "1", "--domain", "181"}, dir, "agent");
   EXPECT_EQ(agent_code, 2) << agent_out;
-  EXPECT_TRUE(contains(agent_out, "at most 256 vehicles over DDS")) << agent_out;
+  EXPECT_TRUE(contains(agent_out, "at most 4096 vehicles over DDS")) << agent_out;
 }
 
 // SWARM_DOMAIN went through atoi: "abc" flew on domain 0.
