@@ -1,10 +1,10 @@
 #pragma once
 // sim_world's command inbox: the newest command of every vehicle, admitted
-// only from a writer in that vehicle's partition (the layout access control
-// permits per agent, idl/swarm.idl) and only with finite inputs. The one
+// only from a writer on that vehicle's command topic or, for a batch, in that
+// vehicle's partition (idl/swarm.idl), and only with finite inputs. The one
 // place that says whether a vehicle's command answers a tick. DDS-free: the
 // node converts each ControlCommand sample and says which vehicles its
-// writer's partitions name.
+// writer may command (its topic's, or its partitions').
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -25,11 +25,11 @@ struct ReceivedCommand {
   QuadInput input;
 };
 
-// A command writer as far as discovery has told: the vehicles of its partitions.
+// A command writer as far as discovery has told: the vehicles it may command.
 struct CommandSender {
   bool batch = false;              // a CommandBatch writer (kTopicCommandBatch)
   bool resolved = false;           // its partitions are known (discovery data arrived)
-  std::vector<VehicleId> vehicles;  // of its vehicle partitions; a ControlCommand writer has exactly one
+  std::vector<VehicleId> vehicles;  // its topic's vehicle (a ControlCommand writer: exactly one) or its partitions'
   bool alive = true;
 };
 
@@ -63,6 +63,12 @@ class CommandSenders {
     CommandSender& w = senders_[key];
     w.alive = alive;
     w.batch = w.batch || batch;
+  }
+  // Writers alive now: one per agent process (its command or batch writer).
+  std::size_t alive() const {
+    std::size_t n = 0;
+    for (const auto& [key, w] : senders_) n += w.alive;
+    return n;
   }
   // The vehicles of every alive writer (resolving those not resolved yet).
   template <typename VehiclesOf>

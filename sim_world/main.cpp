@@ -46,17 +46,18 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"realtime", "lockstep"}))->capture_default_str();
   app.add_option("--duration", options.duration_s, "simulated seconds to run; 0 = until Ctrl-C")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--start-timeout", options.start_timeout_s, "wall seconds to wait for all agents before tick 0")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--min-state-readers", options.min_state_readers, "also wait for this many state readers (agent processes on swarm/state + recorders on swarm/state_batch)")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--min-state-readers", options.min_state_readers, "also wait for this many state readers (agent processes, each reading its vehicles' views, + readers of swarm/state and swarm/state_batch)")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--answer-timeout", options.answer_timeout_s, "lockstep: wall seconds an agent may take to answer a tick before it is declared lost")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--retransmit", options.retransmit_s,
-                 "lockstep: wall seconds between resends of a tick's state while answers are missing (lost samples)")
+                 "lockstep: wall seconds between resends of a tick's views to the vehicles whose answers are missing (lost samples)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--realtime-factor", options.realtime_factor, "realtime: simulated seconds per wall second")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--progress", options.progress_interval_s, "simulated seconds between progress lines")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--stats", options.stats_path, "write run statistics (rates, latency percentiles) to this JSON file");
   std::string state_faults, command_faults;
   app.add_option("--state-faults", state_faults,
-                 "lockstep: latency and loss in simulated time on the states each agent receives, e.g. "
+                 "lockstep: latency and loss in simulated time on the neighbour states each agent receives (per link j -> i; "
+                 "its own state is onboard, never faulted), e.g. "
                  "delay=50,jitter=10,drop=0.2,burst=200@0.05,seed=1,vehicles=2,3 (ms, ms, probability, mean burst "
                  "ms@fraction of time, seed, the vehicles whose links it faults; see docs/robustness.md). "
                  "--faults is the on-the-wire layer instead");

@@ -1,4 +1,5 @@
-// SimWorldNode's DDS listener callbacks: commands into the inbox, command
+// SimWorldNode's DDS listener callbacks: commands (from each vehicle's command
+// topic, or a grouped process's batch) into the inbox, command
 // writers and recorders into the lockstep barrier. They run on Fast DDS
 // receive threads and take mutex_; in lockstep the one that takes a tick's
 // last answer advances the tick itself (advance_from_listener_locked).
@@ -18,12 +19,14 @@ ReceivedCommand from_msg(const msg::ControlCommand& c) {
 
 }  // namespace
 
-void SimWorldNode::on_command(const msg::ControlCommand& c, const dds::fdds::InstanceHandle_t& writer) {
+void SimWorldNode::on_command(const msg::ControlCommand& c, const dds::fdds::InstanceHandle_t& writer,
+                              VehicleId topic_vehicle) {
   const std::int64_t now = dds::wall_clock_ns();
   bool wake;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.command_samples_single;
+    command_topic_of_[writer] = topic_vehicle;  // a sample may come before its writer's match callback
     wake = accept_command_locked(c, senders_.sender(writer, false, partitions_), now) && !advance_from_listener_locked();
   }
   publish_pending_mission();
@@ -50,8 +53,9 @@ bool SimWorldNode::accept_command_locked(const msg::ControlCommand& sample, cons
   switch (inbox_.admit(c, sender)) {
     case CommandInbox::Admission::kForeign:
       if (inbox_.refused_foreign() == 1)
-        spdlog::warn("refusing a command for vehicle {} from a writer outside partition {}{} (further ones are "
-                     "counted in the stats)", c.vehicle, msg::kCommandPartitionPrefix, c.vehicle);
+        spdlog::warn("refusing a command for vehicle {} from a writer neither on {} nor in partition {}{} of {} "
+                     "(further ones are counted in the stats)", c.vehicle, msg::vehicle_command_topic(c.vehicle),
+                     msg::kCommandPartitionPrefix, c.vehicle, msg::kTopicCommandBatch);
       return false;
     case CommandInbox::Admission::kNonFinite:
       if (inbox_.refused_non_finite(c.vehicle) == 1)
@@ -75,6 +79,8 @@ bool SimWorldNode::accept_command_locked(const msg::ControlCommand& sample, cons
 }
 
 std::optional<std::vector<VehicleId>> SimWorldNode::partition_vehicles(const dds::fdds::InstanceHandle_t& writer) const {
+  if (const auto topic = command_topic_of_.find(writer); topic != command_topic_of_.end())
+    return std::vector<VehicleId>{topic->second};
   const auto partitions = participant_->writer_partitions(writer);
   if (!partitions) return std::nullopt;
   std::vector<VehicleId> vehicles;
@@ -83,10 +89,12 @@ std::optional<std::vector<VehicleId>> SimWorldNode::partition_vehicles(const dds
   return vehicles;
 }
 
-void SimWorldNode::on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive, bool batch) {
+void SimWorldNode::on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive, VehicleId topic_vehicle) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    senders_.set_alive(writer, alive, batch);
+    if (topic_vehicle != 0) command_topic_of_[writer] = topic_vehicle;
+    senders_.set_alive(writer, alive, topic_vehicle == 0);
+    agent_processes_.store(static_cast<int>(senders_.alive()));
   }
   commands_cv_.notify_all();
 }

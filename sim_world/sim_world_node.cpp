@@ -41,10 +41,14 @@ SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
       pacer_(scenario_.world.tick_period(), options_.realtime_factor, options_.clock == ClockMode::kRealtime) {
   epoch_ = std::random_device{}();
 
+  // The state faults act in the view builder, per link j -> i on neighbour
+  // entries; the command faults here, on the actuation path.
   if (options_.clock == ClockMode::kLockstep && (options_.state_faults.enabled() || options_.command_faults.enabled()))
-    faults_ = std::make_unique<SimulatedTimeFaults>(options_.state_faults, options_.command_faults,
-                                                    scenario_.vehicle_ids(), scenario_.world.tick_period());
+    faults_ = std::make_unique<SimulatedTimeFaults>(LinkFaultSpec{}, options_.command_faults, scenario_.vehicle_ids(),
+                                                    scenario_.world.tick_period());
   participant_ = std::make_unique<dds::Participant>(dds_options);
+  views_ = std::make_unique<ViewPublisher>(
+      *participant_, scenario_, options_.clock == ClockMode::kLockstep ? options_.state_faults : LinkFaultSpec{});
   state_writer_ = std::make_unique<dds::Writer<msg::SwarmState, msg::SwarmStatePubSubType>>(
       *participant_, msg::kTopicSwarmState, msg::kQosStreamWriter);
   batch_writer_ = std::make_unique<dds::Writer<msg::SwarmStateBatch, msg::SwarmStateBatchPubSubType>>(
@@ -74,19 +78,21 @@ SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
   mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, scenario_.vehicle_ids(),
                                                              scenario_.world.limits);
   mission_mirror_ = std::make_unique<MissionMirror>(*participant_, keeper_.mission());
-  // One reader for every vehicle's commands (partition per vehicle, idl/swarm.idl).
-  command_reader_ = std::make_unique<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>>(
-      *participant_, msg::kTopicCommand, msg::kQosStreamReader,
-      [this](const msg::ControlCommand& c, const dds::fdds::SampleInfo& info) { on_command(c, info.publication_handle); },
-      [this](int) { commands_cv_.notify_all(); },
-      [this](const dds::fdds::InstanceHandle_t& w, bool alive) { on_command_writer(w, alive, false); },
-      msg::kCommandPartitionAll);
+  // One reader per vehicle, on its command topic (idl/swarm.idl).
+  for (const VehicleId id : inbox_.vehicles())
+    command_readers_.push_back(std::make_unique<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>>(
+        *participant_, msg::vehicle_command_topic(id), msg::kQosStreamReader,
+        [this, id](const msg::ControlCommand& c, const dds::fdds::SampleInfo& info) {
+          on_command(c, info.publication_handle, id);
+        },
+        [this](int) { commands_cv_.notify_all(); },
+        [this, id](const dds::fdds::InstanceHandle_t& w, bool alive) { on_command_writer(w, alive, id); }));
   // Agent processes hosting several vehicles: one batch per process per tick.
   command_batch_reader_ = std::make_unique<dds::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>>(
       *participant_, msg::kTopicCommandBatch, msg::kQosStreamReader,
       [this](const msg::CommandBatch& b, const dds::fdds::SampleInfo& info) { on_command_batch(b, info.publication_handle); },
       [this](int) { commands_cv_.notify_all(); },
-      [this](const dds::fdds::InstanceHandle_t& w, bool alive) { on_command_writer(w, alive, true); },
+      [this](const dds::fdds::InstanceHandle_t& w, bool alive) { on_command_writer(w, alive, 0); },
       msg::kCommandPartitionAll);
   if (options_.clock == ClockMode::kLockstep) {
     recorder_ack_reader_ = std::make_unique<dds::Reader<msg::RecorderAck, msg::RecorderAckPubSubType>>(
@@ -98,7 +104,7 @@ SimWorldNode::SimWorldNode(const Scenario& scenario, const SimOptions& options,
 
 SimWorldNode::~SimWorldNode() {
   // Readers first: their callbacks touch members declared after them.
-  command_reader_.reset();
+  command_readers_.clear();
   command_batch_reader_.reset();
   recorder_ack_reader_.reset();
   mission_listener_.reset();
@@ -130,7 +136,10 @@ bool SimWorldNode::wait_for_start(const std::atomic<bool>& stop) {
   const std::size_t agents = inbox_.vehicles().size();
   double next_note = 2.0;
   while (!stop.load()) {
-    const std::vector<VehicleId> missing = vehicles_without_agent();
+    std::vector<VehicleId> missing = vehicles_without_agent();
+    for (const VehicleId id : views_->without_reader())  // its agent does not hear from us yet
+      if (std::find(missing.begin(), missing.end(), id) == missing.end()) missing.push_back(id);
+    std::sort(missing.begin(), missing.end());
     if (missing.empty() && state_readers() >= options_.min_state_readers) {
       spdlog::info("all {} agents matched, {} state readers: starting", agents, state_readers());
       // Matching is discovered by each side on its own: give the readers a
@@ -188,33 +197,22 @@ void SimWorldNode::publish_state() {
   state_msg_.real_time_factor(pacer_.window_factor());
   state_msg_.late_ticks(pacer_.late_ticks());
   state_msg_.slow_windows(pacer_.slow_windows());
-  auto& vehicles = state_msg_.vehicles();
-  vehicles.resize(world_.vehicles.size());
+  snapshots_.resize(world_.vehicles.size());
   for (std::size_t i = 0; i < world_.vehicles.size(); ++i) {
     const SimVehicle& v = world_.vehicles[i];
-    vehicles[i] = dds::to_msg(v.id, measured_state(world_, v, scenario_.world), v.mode);
+    snapshots_[i] = {v.id, measured_state(world_, v, scenario_.world), v.mode};
   }
-  if (faults_) fill_views();
+  auto& vehicles = state_msg_.vehicles();
+  vehicles.resize(snapshots_.size());
+  for (std::size_t i = 0; i < snapshots_.size(); ++i)
+    vehicles[i] = dds::to_msg(snapshots_[i].id, snapshots_[i].state, snapshots_[i].mode);
+  // The agents' views first: the lockstep tick waits for them, not for the stream.
+  views_->publish(state_msg_, snapshots_, keeper_.mission());
   state_msg_.wall_stamp_ns(dds::wall_clock_ns());
   state_writer_->write(state_msg_);
   ++stats_.states_published;
   batch_msg_.states().push_back(state_msg_);
   if (batch_msg_.states().size() >= msg::kStateBatchTicks) flush_state_batch();
-}
-
-// What each agent receives this tick; the sample's `vehicles` stay the truth.
-void SimWorldNode::fill_views() {
-  auto& views = state_msg_.views();
-  views.resize(world_.vehicles.size());
-  for (std::size_t i = 0; i < world_.vehicles.size(); ++i) {
-    const VehicleId id = world_.vehicles[i].id;
-    const StateView view = faults_->publish_state(id, world_.tick);
-    views[i].vehicle_id(id);
-    views[i].has_state(view.has_state);
-    views[i].state_tick(view.tick);
-    views[i].fresh(view.fresh);
-    view_phase_[id] = view.fresh ? view.phase : 0.0;
-  }
 }
 
 void SimWorldNode::flush_state_batch() {
@@ -308,8 +306,11 @@ void SimWorldNode::run_lockstep(const std::atomic<bool>& stop, std::uint64_t end
     }
     commands_cv_.wait_until(lock, std::min(next_retransmit, tick_start + answer_timeout));
     if (world_.tick == watched_tick && Clock::now() >= next_retransmit) {
-      state_msg_.wall_stamp_ns(dds::wall_clock_ns());
-      state_writer_->write(state_msg_);  // same tick, same content: lost-sample recovery
+      // Same tick, same content: lost-sample recovery, for the vehicles not answered.
+      std::vector<VehicleId> unanswered;
+      for (const VehicleId id : inbox_.vehicles())
+        if (!inbox_.answers(id, world_.tick)) unanswered.push_back(id);
+      views_->resend(unanswered);
       ++stats_.retransmissions;
       next_retransmit = Clock::now() + retransmit;
     }
@@ -327,7 +328,8 @@ void SimWorldNode::apply_lockstep_commands() {
     // Simulated time: the answer to this tick takes effect when its delay
     // says, or never; until then the previous command is held.
     if (answer && answer->not_commanding) faults_->not_commanding(id);
-    else if (answer) faults_->send_command(id, world_.tick, view_phase_[id], answer->input);
+    // Computed from the onboard state of this tick, so sent at its start (phase 0).
+    else if (answer) faults_->send_command(id, world_.tick, 0.0, answer->input);
     if (const auto due = faults_->command_due(id, world_.tick)) apply_command(world_, id, *due);
   }
 }

@@ -1,11 +1,14 @@
 #pragma once
 // sim_world's node: adapts DDS to the pure World (core/world.hpp). It owns the
-// participant and the two loops (realtime, lockstep): it publishes swarm/state
-// every tick, takes every vehicle's command from swarm/command (a partition
-// per vehicle) into its command inbox, keeps the mission (core/mission_keeper.hpp:
-// it mirrors the newest revision on the mission topics) and publishes world
-// events. Its policies are parts of their own: the command inbox, the lockstep
-// barrier, the realtime pacer and the run statistics (sim_world/*.hpp).
+// participant and the two loops (realtime, lockstep): every tick it publishes
+// each vehicle's view on that vehicle's topic (sim_world/view_publisher.hpp)
+// and the whole swarm on swarm/state (recorders, dashboards), takes every
+// vehicle's command from its command topic (or a grouped agent process's
+// CommandBatch) into its command inbox, keeps the mission
+// (core/mission_keeper.hpp: it mirrors the newest revision on the mission
+// topics) and publishes world events. Its policies are parts of their own: the
+// command inbox, the lockstep barrier, the realtime pacer, the view publisher
+// and the run statistics (sim_world/*.hpp).
 #include <atomic>
 #include <chrono>
 #include <limits>
@@ -32,6 +35,7 @@
 #include "sim_world/mission_mirror.hpp"
 #include "sim_world/realtime_pacer.hpp"
 #include "sim_world/run_stats.hpp"
+#include "sim_world/view_publisher.hpp"
 #include "swarm_msgs/swarmPubSubTypes.h"
 
 namespace swarm {
@@ -42,7 +46,7 @@ struct SimOptions {
   ClockMode clock = ClockMode::kRealtime;
   double duration_s = 0.0;            // sim s; 0: until stopped
   double start_timeout_s = 30.0;      // wall s to wait for every agent (and readers) before tick 0
-  int min_state_readers = 0;          // also wait for this many matched state readers (state_readers())
+  int min_state_readers = 0;          // also wait for this many state readers (state_readers())
   double answer_timeout_s = 10.0;     // lockstep, wall s: a live agent silent this long at a tick is lost
                                       // (a killed agent is noticed sooner, by liveliness: 1 s lease)
   double retransmit_s = 0.05;         // lockstep, wall s: resend the tick's state (best-effort loss)
@@ -50,7 +54,8 @@ struct SimOptions {
   double progress_interval_s = 10.0;  // sim s between progress lines
   std::string stats_path;             // if set: JSON with rates and latency at the end
   // Lockstep only: latency and loss in simulated time (core/link_faults.hpp)
-  // on the states each agent receives and on the commands it answers.
+  // on the neighbour states each agent receives (per link j -> i; its own
+  // state is onboard and never faulted) and on the commands it answers.
   LinkFaultSpec state_faults;
   LinkFaultSpec command_faults;
 };
@@ -66,17 +71,23 @@ class SimWorldNode {
  private:
   bool wait_for_start(const std::atomic<bool>& stop);
   std::vector<VehicleId> vehicles_without_agent();  // no alive command writer (refreshed now)
-  // Matched readers of the states: agent processes and dashboards on
-  // swarm/state, recorders on swarm/state_batch.
-  int state_readers() const { return state_writer_->matched() + batch_writer_->matched(); }
-  void on_command(const msg::ControlCommand& command, const dds::fdds::InstanceHandle_t& writer);
+  // Readers of the states: agent processes (one live command writer each,
+  // reading their vehicles' views), dashboards on swarm/state, recorders on
+  // swarm/state_batch.
+  int state_readers() const { return agent_processes_.load() + state_writer_->matched() + batch_writer_->matched(); }
+  // A sample on vehicle `topic_vehicle`'s command topic.
+  void on_command(const msg::ControlCommand& command, const dds::fdds::InstanceHandle_t& writer,
+                  VehicleId topic_vehicle);
   void on_command_batch(const msg::CommandBatch& batch, const dds::fdds::InstanceHandle_t& writer);
   // One command from `sender` (of a batch or alone) into the inbox; true if
   // it was the tick's last awaited answer (wake the tick thread). mutex_ held.
   bool accept_command_locked(const msg::ControlCommand& command, const CommandSender& sender, std::int64_t now_ns);
-  void on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive, bool batch);
-  // The vehicles of the command partitions `writer` publishes in; nullopt
-  // while its discovery data is not here.
+  // A command writer matched or lost: of vehicle `topic_vehicle`'s command
+  // topic, or (0) a batch writer.
+  void on_command_writer(const dds::fdds::InstanceHandle_t& writer, bool alive, VehicleId topic_vehicle);
+  // The vehicles `writer` may command: its command topic's vehicle, or those
+  // of the command partitions a batch writer publishes in; nullopt while its
+  // discovery data is not here.
   std::optional<std::vector<VehicleId>> partition_vehicles(const dds::fdds::InstanceHandle_t& writer) const;
   void refresh_live_writers_locked();     // the barrier's live writers from senders_ (mutex_ held)
   void on_recorder_ack(const msg::RecorderAck& ack, const dds::fdds::InstanceHandle_t& recorder);
@@ -89,8 +100,7 @@ class SimWorldNode {
   void wait_for_recorders_at_end();       // every recorder acknowledged every batch (bounded wait)
   void sync_mission();                    // the keeper's tick; a change is staged on the mirror (mutex_ held)
   void publish_pending_mission();         // the mirror publishes what is staged (mutex_ not held)
-  void publish_state();                   // swarm/state, and the tick into the recorders' batch
-  void fill_views();                      // lockstep with faults: what each agent receives this tick
+  void publish_state();                   // the views, swarm/state, and the tick into the recorders' batch
   void flush_state_batch();               // swarm/state_batch: the ticks collected so far (none: nothing)
   void publish_events(const std::vector<WorldEvent>& events);
   // Lockstep: EVENT_AGENT_LOST (no answer within answer_timeout_s) or
@@ -128,15 +138,17 @@ class SimWorldNode {
   std::unique_ptr<dds::Writer<msg::SwarmStateBatch, msg::SwarmStateBatchPubSubType>> batch_writer_;
   std::unique_ptr<dds::Writer<msg::WorldEvent, msg::WorldEventPubSubType>> event_writer_;
   std::unique_ptr<dds::Writer<msg::WorldInfo, msg::WorldInfoPubSubType>> info_writer_;
-  std::unique_ptr<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>> command_reader_;  // all vehicles
+  std::unique_ptr<ViewPublisher> views_;
+  // One per vehicle, on its command topic (ascending id).
+  std::vector<std::unique_ptr<dds::Reader<msg::ControlCommand, msg::ControlCommandPubSubType>>> command_readers_;
   std::unique_ptr<dds::Reader<msg::CommandBatch, msg::CommandBatchPubSubType>> command_batch_reader_;  // all vehicles
   std::unique_ptr<dds::Reader<msg::RecorderAck, msg::RecorderAckPubSubType>> recorder_ack_reader_;
   std::unique_ptr<dds::MissionListener> mission_listener_;
   std::unique_ptr<MissionMirror> mission_mirror_;  // stages under mutex_, publishes without it
   msg::SwarmState state_msg_;
+  std::vector<VehicleSnapshot> snapshots_;      // this tick's measured states (the views' input), reused
   msg::SwarmStateBatch batch_msg_;               // this batch's ticks so far (recorders, kTopicStateBatch)
-  std::unique_ptr<SimulatedTimeFaults> faults_;  // lockstep with simulated-time faults
-  std::map<VehicleId, double> view_phase_;       // this tick: when each agent's view arrived (0: nothing new)
+  std::unique_ptr<SimulatedTimeFaults> faults_;  // lockstep with simulated-time command faults
 
   mutable std::mutex mutex_;
   std::condition_variable commands_cv_;
@@ -145,6 +157,7 @@ class SimWorldNode {
   RealtimePacer pacer_;
   SimRunStats stats_;                            // counted while running (mutex_), completed at the end
   CommandSenders<dds::fdds::InstanceHandle_t> senders_;  // the matched command writers
+  std::map<dds::fdds::InstanceHandle_t, VehicleId> command_topic_of_;  // single command writers: their topic's vehicle (mutex_)
   // senders_'s partition look-up.
   const std::function<std::optional<std::vector<VehicleId>>(const dds::fdds::InstanceHandle_t&)> partitions_ =
       [this](const dds::fdds::InstanceHandle_t& writer) { return partition_vehicles(writer); };
@@ -154,6 +167,7 @@ class SimWorldNode {
   double next_progress_ = 0.0;
   ProgressMeter progress_{options_.duration_s};  // the progress line's total, speed and wall time left
   std::atomic<std::uint64_t> current_tick_{0};  // world_.tick, for the listener threads
+  std::atomic<int> agent_processes_{0};         // senders_.alive(), for state_readers()
 };
 
 }  // namespace swarm
