@@ -68,42 +68,61 @@ AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, cons
   }
   if (agents_.size() == 1) {
     agents_[0].writer = std::make_unique<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>>(
-        *participant_, msg::kTopicCommand, msg::kQosStreamWriter, partitions[0]);
+        *participant_, msg::vehicle_command_topic(agents_[0].id), msg::kQosVehicleWriter);
   } else {
     batch_writer_ = std::make_unique<dds::Writer<msg::CommandBatch, msg::CommandBatchPubSubType>>(
-        *participant_, msg::kTopicCommandBatch, msg::kQosStreamWriter, partitions);
+        *participant_, msg::kTopicCommandBatch, msg::kQosVehicleWriter, partitions);
     batch_.commands().reserve(agents_.size());
   }
   mission_listener_ = std::make_unique<dds::MissionListener>(*participant_, scenario_.vehicle_ids(), scenario_.world.limits,
                                                              [this] { state_cv_.notify_all(); });
-  state_reader_ = std::make_unique<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>>(
-      *participant_, msg::kTopicSwarmState, msg::kQosStreamReader,
-      [this](const msg::SwarmState& s, const dds::fdds::SampleInfo&) { on_state(s); });
+  for (std::size_t i = 0; i < agents_.size(); ++i)
+    agents_[i].view_reader = std::make_unique<dds::Reader<msg::VehicleView, msg::VehicleViewPubSubType>>(
+        *participant_, msg::vehicle_view_topic(agents_[i].id), msg::kQosVehicleReader,
+        [this, i](const msg::VehicleView& v, const dds::fdds::SampleInfo&) { on_view(i, v); });
 }
 
 AgentNode::~AgentNode() {
-  state_reader_.reset();
+  for (auto& a : agents_) a.view_reader.reset();
   mission_listener_.reset();
 }
 
-void AgentNode::on_state(const msg::SwarmState& s) {
+bool AgentNode::frame_complete_locked(std::uint64_t& tick) const {
+  for (const auto& a : agents_) {
+    if (!a.has_view) return false;
+    const msg::VehicleView& v = a.latest_view;
+    const msg::VehicleView& first = agents_.front().latest_view;
+    if (v.tick() != first.tick() || v.world_epoch() != first.world_epoch()) return false;
+  }
+  tick = agents_.front().latest_view.tick();
+  return true;
+}
+
+void AgentNode::on_view(std::size_t index, const msg::VehicleView& s) {
   std::uint64_t serial;
+  bool complete;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    latest_state_ = s;
+    agents_[index].latest_view = s;
+    agents_[index].has_view = true;
     has_state_ = true;
+    lockstep_ = s.lockstep();
     serial = ++state_serial_;
+    std::uint64_t tick;
+    complete = frame_complete_locked(tick);
   }
   // Lockstep: answer right here on the DDS thread (saves a thread hand-off per
   // tick). If the loop thread is busy, or this tick needs a mission revision
   // not received yet, the loop thread answers instead (it may wait; we may not).
+  // A grouped process acts once every hosted vehicle's view of the tick is
+  // here (one CommandBatch per tick); until then a view is handled by waiting.
   if (s.lockstep()) {
     std::unique_lock<std::mutex> cycle(cycle_mutex_, std::try_to_lock);
-    if (cycle.owns_lock() && lockstep_cycle(s, false)) {
+    if (cycle.owns_lock() && (!complete || (take_frame() && lockstep_cycle(false)))) {
       std::lock_guard<std::mutex> lock(state_mutex_);
       handled_serial_ = std::max(handled_serial_, serial);
     }
-  } else if (options_.sync_to_state) {
+  } else if (options_.sync_to_state && complete) {
     // Realtime, phase-locked to the state stream: run the cycle as the state
     // arrives (sense-to-actuate is then the compute time, not up to a period
     // of waiting), at most once per period; the deadline loop in run() is the
@@ -111,7 +130,7 @@ void AgentNode::on_state(const msg::SwarmState& s) {
     const double since_last = static_cast<double>(steady_ns() - last_cycle_steady_ns_.load()) * 1e-9;
     if (since_last >= 0.5 / rate_hz_) {
       std::unique_lock<std::mutex> cycle(cycle_mutex_, std::try_to_lock);
-      if (cycle.owns_lock()) realtime_cycle(&s, dds::wall_clock_ns());
+      if (cycle.owns_lock()) realtime_cycle(dds::wall_clock_ns());
     }
   }
   state_cv_.notify_all();
@@ -139,9 +158,11 @@ void AgentNode::refresh_mission() {
   mission_ = m;  // m.revisions == r: taken under one lock
 }
 
-void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<VehicleSnapshot>& vehicles,
-                      std::int64_t now_ns) {
-  const AgentCycleResult r = law_->compute({a.id, vehicles, a.formation, mission_.goal, mission_.obstacles});
+void AgentNode::cycle(Agent& a, std::int64_t now_ns) {
+  const msg::VehicleView& s = a.cycle_view;
+  dds::from_msg(s, a.view);
+  view_vehicles(a.view, a.vehicles);
+  const AgentCycleResult r = law_->compute({a.id, a.vehicles, a.formation, mission_.goal, mission_.obstacles});
   if (!r.self_found) return;  // the simulator does not know this vehicle (yet)
   if (a.holding) {
     spdlog::info("t={:.2f} inputs fresh again: resuming control", s.sim_time());
@@ -186,7 +207,7 @@ void AgentNode::cycle(Agent& a, const msg::SwarmState& s, const std::vector<Vehi
     st.loop_period(period);
     st.overruns(a.overruns);
     st.state_age(static_cast<double>(now_ns - s.wall_stamp_ns()) * 1e-9);
-    st.neighbours_lost(r.neighbours_lost);
+    st.neighbours_lost(r.neighbours_lost + s.neighbours_stale());
     st.samples_rejected(mission_listener_->rejected());
     st.failsafe_hold(false);
     a.status_pending = true;
@@ -208,9 +229,9 @@ void AgentNode::send_pending() {
     if (a.status_pending) status_writer_->write(a.pending_status), a.status_pending = false;
 }
 
-void AgentNode::publish_hold_status(Agent& a, const msg::SwarmState& last_state, std::int64_t now_ns) {
+void AgentNode::publish_hold_status(Agent& a, const msg::VehicleView& last_state, std::int64_t now_ns) {
   if (!a.holding) {
-    spdlog::warn("t={:.2f} no swarm state fresher than {} s: not commanding (the simulator's failsafe holds the vehicle)",
+    spdlog::warn("t={:.2f} no view fresher than {} s: not commanding (the simulator's failsafe holds the vehicle)",
                  sim_time_.load(), input_timeout_s_);
     a.holding = true;
   }
@@ -231,27 +252,34 @@ void AgentNode::run_lockstep_step(const std::atomic<bool>& stop) {
     if (state_serial_ == handled_serial_) return;
   }
   std::lock_guard<std::mutex> cycle(cycle_mutex_);
-  msg::SwarmState s;
   std::uint64_t serial;
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     if (state_serial_ == handled_serial_) return;  // the DDS thread answered it meanwhile
     serial = state_serial_;
-    s = latest_state_;
+    // run() also calls this until the first view arrives, and that view may
+    // come from a realtime simulator. Answering it here would wait up to
+    // mission_wait_s (5 s) for the mission and then command from a view that
+    // old: measured, an agent whose mission came 4.6 s late left its vehicle
+    // uncommanded that long and then sent a command 4.59 s stale. The realtime
+    // loop takes it from here (it never waits for the mission).
+    if (!lockstep_) return;
   }
-  // run() also calls this until the first state arrives, and that state may
-  // come from a realtime simulator. Answering it here would wait up to
-  // mission_wait_s (5 s) for the mission and then command from a state that
-  // old: measured, an agent whose mission came 4.6 s late left its vehicle
-  // uncommanded that long and then sent a command 4.59 s stale. The realtime
-  // loop takes it from here (it never waits for the mission).
-  if (!s.lockstep()) return;
-  lockstep_cycle(s, true);
+  if (take_frame()) lockstep_cycle(true);
   std::lock_guard<std::mutex> lock(state_mutex_);
   handled_serial_ = std::max(handled_serial_, serial);
 }
 
-bool AgentNode::lockstep_cycle(const msg::SwarmState& s, bool may_wait) {
+bool AgentNode::take_frame() {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  std::uint64_t tick;
+  if (!frame_complete_locked(tick)) return false;
+  for (auto& a : agents_) a.cycle_view = a.latest_view;
+  return true;
+}
+
+bool AgentNode::lockstep_cycle(bool may_wait) {
+  const msg::VehicleView& s = agents_.front().cycle_view;  // the frame's header: one tick, one simulator
   const MissionRevisions wanted{s.formation_revision(), s.goal_revision(), s.obstacles_revision()};
   if (!mission_listener_->revisions().covers(wanted)) {
     if (!may_wait) return false;
@@ -261,10 +289,9 @@ bool AgentNode::lockstep_cycle(const msg::SwarmState& s, bool may_wait) {
   }
   if (s.world_epoch() != epoch_) {
     if (epoch_ != 0) spdlog::warn("simulator restarted (new world epoch): following the new run");
-    else spdlog::info("first swarm state from the simulator (tick {}): flying", s.tick());
+    else spdlog::info("first view from the simulator (tick {}): flying", s.tick());
     epoch_ = s.world_epoch();
     handled_any_ = false;
-    history_.clear();
   }
   const std::int64_t now = dds::wall_clock_ns();
   if (handled_any_ && s.tick() == handled_tick_) {
@@ -275,12 +302,7 @@ bool AgentNode::lockstep_cycle(const msg::SwarmState& s, bool may_wait) {
   }
   if (handled_any_ && s.tick() < handled_tick_) return true;  // stale sample
   refresh_mission();
-  snapshot_ = dds::snapshots_from_msg(s);
-  if (s.views().empty()) {
-    for (auto& a : agents_) cycle(a, s, snapshot_, now);
-  } else {
-    answer_views(s, now);
-  }
+  for (auto& a : agents_) cycle(a, now);
   send_pending();
   handled_tick_ = s.tick();
   handled_any_ = true;
@@ -288,72 +310,39 @@ bool AgentNode::lockstep_cycle(const msg::SwarmState& s, bool may_wait) {
   return true;
 }
 
-void AgentNode::answer_views(const msg::SwarmState& s, std::int64_t now) {
-  history_.add(s.tick(), snapshot_);
-  std::uint64_t oldest_view = s.tick();
-  for (auto& a : agents_) {
-    const auto& views = s.views();
-    const auto it = std::find_if(views.begin(), views.end(), [&](const msg::StateView& v) { return v.vehicle_id() == a.id; });
-    if (it == views.end()) {  // not a faulted link: this sample
-      cycle(a, s, snapshot_, now);
-      continue;
-    }
-    const StateView view{it->has_state(), it->state_tick(), it->fresh(), 0.0};
-    // A view only moves forward; without one yet, any tick in flight may come.
-    oldest_view = view.has_state ? std::min(oldest_view, view.tick) : 0;
-    const auto* held = faulted_view_states(view, s.tick(), scenario_.world.tick_period(), input_timeout_s_, history_);
-    if (!held) {
-      answer_not_commanding(a, s, now);
-      continue;
-    }
-    cycle(a, s, *held, now);
-  }
-  history_.forget_before(oldest_view);
-}
-
-void AgentNode::answer_not_commanding(Agent& a, const msg::SwarmState& s, std::int64_t now) {
-  msg::ControlCommand& c = a.last_command;
-  c = msg::ControlCommand{};
-  c.vehicle_id(a.id);
-  c.sequence_number(++a.sequence);
-  c.state_tick(s.tick());
-  c.state_wall_stamp_ns(s.wall_stamp_ns());
-  c.not_commanding(true);
-  a.command_pending = true;
-  a.has_command = true;
-  publish_hold_status(a, s, now);  // s: the latest state, as received
-}
-
 void AgentNode::run_realtime_cycle(std::int64_t now_ns) {
-  msg::SwarmState s;
-  bool have;
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    have = has_state_;
-    if (have) s = latest_state_;
-  }
   std::lock_guard<std::mutex> cycle_lock(cycle_mutex_);
-  realtime_cycle(have ? &s : nullptr, now_ns);
+  realtime_cycle(now_ns);
 }
 
-void AgentNode::realtime_cycle(const msg::SwarmState* state, std::int64_t now_ns) {
+void AgentNode::realtime_cycle(std::int64_t now_ns) {
   last_cycle_steady_ns_.store(steady_ns());
   refresh_mission();
-  const bool fresh = state && static_cast<double>(now_ns - state->wall_stamp_ns()) * 1e-9 <= input_timeout_s_;
-  if (!fresh) {
-    if (state) for (auto& a : agents_) publish_hold_status(a, *state, now_ns);
-    return;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    for (auto& a : agents_) {
+      a.cycle_view_valid = a.has_view;
+      if (a.has_view) a.cycle_view = a.latest_view;
+    }
   }
-  const msg::SwarmState& s = *state;
-  if (s.world_epoch() != epoch_) {
-    if (epoch_ != 0) spdlog::warn("simulator restarted (new world epoch)");
-    else spdlog::info("first swarm state from the simulator (t={:.2f}): flying", s.sim_time());
-    epoch_ = s.world_epoch();
+  bool any = false;
+  for (auto& a : agents_) {
+    if (!a.cycle_view_valid) continue;
+    const msg::VehicleView& s = a.cycle_view;
+    if (static_cast<double>(now_ns - s.wall_stamp_ns()) * 1e-9 > input_timeout_s_) {
+      publish_hold_status(a, s, now_ns);
+      continue;
+    }
+    if (s.world_epoch() != epoch_) {
+      if (epoch_ != 0) spdlog::warn("simulator restarted (new world epoch)");
+      else spdlog::info("first view from the simulator (t={:.2f}): flying", s.sim_time());
+      epoch_ = s.world_epoch();
+    }
+    sim_time_ = std::max(sim_time_.load(), s.sim_time());
+    cycle(a, now_ns);
+    any = true;
   }
-  sim_time_ = s.sim_time();
-  snapshot_ = dds::snapshots_from_msg(s);
-  for (auto& a : agents_) cycle(a, s, snapshot_, now_ns);
-  send_pending();
+  if (any) send_pending();
 }
 
 int AgentNode::run(const std::atomic<bool>& stop) {
@@ -369,10 +358,10 @@ int AgentNode::run(const std::atomic<bool>& stop) {
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
       have_state = has_state_;
-      lockstep = has_state_ && latest_state_.lockstep();
+      lockstep = has_state_ && lockstep_;
     }
     if (lockstep || !have_state) {
-      run_lockstep_step(stop);  // also waits for the first state
+      run_lockstep_step(stop);  // also waits for the first view
       deadline = Clock::now() + period;
       continue;
     }
@@ -390,8 +379,8 @@ int AgentNode::run(const std::atomic<bool>& stop) {
     }
     deadline += period;
     if (options_.sync_to_state) {
-      // Watchdog: the state stream drives the cycles; run one here only when
-      // none ran for 1.5 periods (late or missing states: counted as overrun).
+      // Watchdog: the views drive the cycles; run one here only when none
+      // ran for 1.5 periods (late or missing views: counted as overrun).
       const double since_last = static_cast<double>(steady_ns() - last_cycle_steady_ns_.load()) * 1e-9;
       if (since_last < 1.5 / rate_hz_) continue;
       std::lock_guard<std::mutex> cycle(cycle_mutex_);

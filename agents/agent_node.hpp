@@ -1,10 +1,13 @@
 #pragma once
 // The agent process's node: one or more agents (one per vehicle id) sharing a
-// participant. Each agent keeps its own state (formation view, sequence
-// numbers, loop statistics) and its own command topic; one scheduler thread
-// runs every agent's cycle at its deadline (realtime) or once per tick
-// (lockstep). The law is a core/control_law.hpp ControlLaw: the scenario's
-// controller.law unless the caller gives its own.
+// participant. Each agent reads its own vehicle's view topic
+// (swarm/vehicle_<id>/view: its own state and the neighbours its law needs)
+// and keeps its own state (local formation, sequence numbers, loop
+// statistics); one vehicle per process commands on its command topic, several
+// answer each tick with one CommandBatch. One scheduler thread runs every
+// agent's cycle at its deadline (realtime) or once per tick (lockstep). The law
+// is a core/control_law.hpp ControlLaw: the scenario's controller.law unless
+// the caller gives its own.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "core/agent_cycle.hpp"
+#include "core/agent_views.hpp"
 #include "core/control_law.hpp"
 #include "core/link_faults.hpp"
 #include "core/scenario.hpp"
@@ -30,7 +34,7 @@ struct AgentOptions {
   std::vector<VehicleId> ids;
   double rate_hz = 0.0;           // 0: the scenario's agent.rate_hz
   double input_timeout_s = 0.0;   // 0: the scenario's agent.input_timeout_s
-  double duration_s = 0.0;        // sim s seen in swarm/state; 0: until stopped
+  double duration_s = 0.0;        // sim s seen in the views; 0: until stopped
   int status_every = 1;           // publish AgentStatus every n-th cycle
   double mission_wait_s = 5.0;    // lockstep: wall s to wait for the tick's mission revisions
   // Realtime: true runs each cycle as its state arrives (at most rate_hz, the
@@ -50,8 +54,15 @@ class AgentNode {
   struct Agent {
     VehicleId id = 0;
     LocalFormation formation;
-    // One vehicle per process: its own writer on kTopicCommand, in its
-    // vehicle's partition. Several: none (the process's batch writer).
+    std::unique_ptr<dds::Reader<msg::VehicleView, msg::VehicleViewPubSubType>> view_reader;
+    msg::VehicleView latest_view;    // state_mutex_
+    bool has_view = false;           // state_mutex_
+    msg::VehicleView cycle_view;     // the view a cycle acts on (cycle_mutex_)
+    bool cycle_view_valid = false;   // realtime: a view was there to take (cycle_mutex_)
+    VehicleView view;                // cycle_view converted (cycle_mutex_), reused
+    std::vector<VehicleSnapshot> vehicles;  // the law's input from it, reused
+    // One vehicle per process: its own writer on its command topic. Several:
+    // none (the process's batch writer).
     std::unique_ptr<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>> writer;
     msg::ControlCommand last_command;
     bool has_command = false;
@@ -65,21 +76,25 @@ class AgentNode {
     bool holding = false;  // inputs stale: not commanding, the simulator's failsafe flies
   };
 
-  void on_state(const msg::SwarmState& state);
+  void on_view(std::size_t agent, const msg::VehicleView& view);
+  // state_mutex_ held: every hosted vehicle's latest view is of one tick of one
+  // simulator (the tick's frame is here); `tick` is that tick.
+  bool frame_complete_locked(std::uint64_t& tick) const;
   void refresh_mission();
-  void cycle(Agent& agent, const msg::SwarmState& state, const std::vector<VehicleSnapshot>& vehicles,
-             std::int64_t now_ns);
-  void publish_hold_status(Agent& agent, const msg::SwarmState& last_state, std::int64_t now_ns);
-  // Lockstep with simulated-time state faults: each agent acts on its view.
-  void answer_views(const msg::SwarmState& state, std::int64_t now_ns);
-  void answer_not_commanding(Agent& agent, const msg::SwarmState& state, std::int64_t now_ns);
+  // One agent's cycle on a.cycle_view.
+  void cycle(Agent& agent, std::int64_t now_ns);
+  void publish_hold_status(Agent& agent, const msg::VehicleView& last_view, std::int64_t now_ns);
   // Sends this cycle's commands (one CommandBatch, or one ControlCommand per
   // vehicle), then its statuses: the simulator's tick waits for the commands only.
   void send_pending();
   void run_lockstep_step(const std::atomic<bool>& stop);
-  bool lockstep_cycle(const msg::SwarmState& state, bool may_wait);  // false: needs the mission, may not wait
+  // The frame's views into the agents' cycle_view (cycle_mutex_ held); false: no complete frame.
+  bool take_frame();
+  // On the agents' cycle_view (one tick's frame); false: needs the mission, may not wait.
+  bool lockstep_cycle(bool may_wait);
   void run_realtime_cycle(std::int64_t now_ns);
-  void realtime_cycle(const msg::SwarmState* state, std::int64_t now_ns);  // cycle_mutex_ held
+  // cycle_mutex_ held: each agent on its latest view, if fresh.
+  void realtime_cycle(std::int64_t now_ns);
 
   const Scenario scenario_;
   const AgentOptions options_;
@@ -92,20 +107,17 @@ class AgentNode {
   // Several vehicles: their commands as one sample per cycle (idl/swarm.idl, kTopicCommandBatch).
   std::unique_ptr<dds::Writer<msg::CommandBatch, msg::CommandBatchPubSubType>> batch_writer_;
   msg::CommandBatch batch_;  // reused (cycle_mutex_)
-  std::unique_ptr<dds::Reader<msg::SwarmState, msg::SwarmStatePubSubType>> state_reader_;
   std::unique_ptr<dds::MissionListener> mission_listener_;
 
   Mission mission_;  // the cycles' copy (cycle_mutex_), with the revisions it holds
 
   std::mutex cycle_mutex_;  // one cycle at a time (DDS thread or loop thread); guards what follows up to state_mutex_
-  std::vector<VehicleSnapshot> snapshot_;  // reused per cycle
-  StateHistory<std::vector<VehicleSnapshot>> history_;  // lockstep views: the samples they refer to
   std::atomic<std::int64_t> last_cycle_steady_ns_{0};
-  std::mutex state_mutex_;
+  std::mutex state_mutex_;  // the agents' latest_view / has_view and what follows
   std::condition_variable state_cv_;
-  msg::SwarmState latest_state_;  // state_mutex_
-  bool has_state_ = false;        // state_mutex_
-  std::uint64_t state_serial_ = 0;   // +1 per received sample (retransmits included)
+  bool has_state_ = false;        // a view has arrived
+  bool lockstep_ = false;         // the newest view's lockstep flag
+  std::uint64_t state_serial_ = 0;   // +1 per received view (retransmits included)
 
   std::uint64_t handled_serial_ = 0;
   std::uint64_t handled_tick_ = 0;

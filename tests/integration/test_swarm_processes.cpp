@@ -377,11 +377,11 @@ TEST(SwarmProcesses, LockstepSimulatorRunsAtMostItsWindowAheadOfAStoppedRecorder
               static_cast<unsigned long long>(at_stop), static_cast<unsigned long long>(after), msg::kRecorderWindowTicks);
 }
 
-// One command topic with a partition per vehicle. sim_world takes a
-// vehicle's command only from a writer in that vehicle's partition: a writer
-// in partition vehicle_2 cannot command vehicle 1 (what access control
-// permissions rely on, idl/swarm.idl), while the real agents 2 and 3 fly.
-TEST(SwarmProcesses, CommandFromAnotherVehiclesPartitionIsRefused) {
+// A command topic per vehicle. sim_world takes a vehicle's command only from
+// its own topic: a writer on swarm/vehicle_2/command cannot command vehicle 1
+// (what access control permissions rely on, idl/swarm.idl), while the real
+// agents 2 and 3 fly.
+TEST(SwarmProcesses, CommandOnAnotherVehiclesTopicIsRefused) {
   const std::string dir = scratch_dir("foreign_partition");
   Swarm swarm(dir, 44, scenario("paper_delta.yaml"));
   swarm.start_sim({"--clock", "realtime", "--duration", "3", "--start-timeout", "3", "--stats", dir + "/sim_stats.json"});
@@ -390,8 +390,8 @@ TEST(SwarmProcesses, CommandFromAnotherVehiclesPartitionIsRefused) {
   o.domain_id = 44;
   o.name = "rogue";
   dds::Participant participant(o);
-  dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType> rogue(participant, msg::kTopicCommand,
-                                                                       msg::kQosStreamWriter, msg::command_partition(2));
+  dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType> rogue(participant, msg::vehicle_command_topic(2),
+                                                                       msg::kQosVehicleWriter);
   msg::ControlCommand c;
   c.vehicle_id(1);
   c.thrust(30.0);  // would throw vehicle 1 upwards
@@ -408,15 +408,15 @@ TEST(SwarmProcesses, CommandFromAnotherVehiclesPartitionIsRefused) {
   EXPECT_GT(stats["commands_refused_foreign_partition"].get<int>(), 100) << stats.dump();
   EXPECT_GT(stats["commands_received"]["2"].get<int>(), 100) << stats.dump();
   EXPECT_GT(stats["commands_received"]["3"].get<int>(), 100) << stats.dump();
-  EXPECT_NE(read_text(dir + "/sim_world.log").find("refusing a command for vehicle 1 from a writer outside partition vehicle_1"),
+  EXPECT_NE(read_text(dir + "/sim_world.log").find("refusing a command for vehicle 1 from a writer neither on swarm/vehicle_1/command"),
             std::string::npos);
 }
 
 // An agent process hosting several vehicles sends their commands as
 // one CommandBatch per cycle, its writer in exactly their partitions. sim_world
 // takes from a batch only the commands for those vehicles: a batch writer in
-// partition vehicle_2 cannot command vehicle 1, nor can a single-command writer
-// in two vehicles' partitions, while agents 2 and 3 fly from one process.
+// partition vehicle_2 cannot command vehicle 1, nor can a writer on vehicle 2's
+// command topic, while agents 2 and 3 fly from one process.
 TEST(SwarmProcesses, CommandBatchCommandsOnlyItsWritersVehicles) {
   const std::string dir = scratch_dir("command_batch");
   Swarm swarm(dir, 99, scenario("paper_delta.yaml"));
@@ -427,8 +427,7 @@ TEST(SwarmProcesses, CommandBatchCommandsOnlyItsWritersVehicles) {
   dds::Writer<msg::CommandBatch, msg::CommandBatchPubSubType> rogue_batch(
       participant, msg::kTopicCommandBatch, msg::kQosStreamWriter, std::vector<std::string>{msg::command_partition(2)});
   dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType> rogue_two(
-      participant, msg::kTopicCommand, msg::kQosStreamWriter,
-      std::vector<std::string>{msg::command_partition(1), msg::command_partition(2)});
+      participant, msg::vehicle_command_topic(2), msg::kQosVehicleWriter);
   msg::ControlCommand c;
   c.vehicle_id(1);
   c.thrust(30.0);  // would throw vehicle 1 upwards
