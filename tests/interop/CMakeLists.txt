@@ -12,6 +12,13 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(Ros2Msgs.MatchTheIdl PROPERTIES LABELS "unit;interop")
 endif()
 
+# The golden layout of every wire type (unit: no participant): fails when a
+# layout changes without the contract version bump (idl/swarm.idl).
+add_executable(test_golden_layout test_golden_layout.cpp)
+target_link_libraries(test_golden_layout PRIVATE swarm::msgs GTest::gtest_main swarm::warnings)
+target_compile_definitions(test_golden_layout PRIVATE SWARM_GOLDEN_LAYOUT_TABLE="${CMAKE_CURRENT_SOURCE_DIR}/golden_layout.txt")
+gtest_discover_tests(test_golden_layout PROPERTIES LABELS "unit;interop" TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+
 # What a process announces (data representation, type and topic names), seen
 # by a plain Fast DDS participant: needs no Cyclone.
 add_executable(test_wire_format test_wire_format.cpp)
