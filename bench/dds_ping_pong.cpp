@@ -59,7 +59,7 @@ double percentile(std::vector<double> v, double p) {
 // SIGINT/SIGTERM, or `idle_s` after the last state once one came.
 int pong(swarm::dds::Participant& participant, double idle_s, const std::atomic<bool>& stop) {
   using Writer = swarm::dds::Writer<ControlCommand, ControlCommandPubSubType>;
-  Writer writer(participant, swarm::msg::kTopicCommand, swarm::msg::kQosStreamWriter, swarm::msg::command_partition(1));
+  Writer writer(participant, swarm::msg::vehicle_command_topic(1), swarm::msg::kQosVehicleWriter);
   std::atomic<std::int64_t> last_ns{0};
   ControlCommand answer;
   std::uint64_t sequence = 0;
@@ -94,7 +94,7 @@ int ping(swarm::dds::Participant& participant, int vehicles, int count, int warm
   swarm::dds::Writer<SwarmState, SwarmStatePubSubType> writer(participant, swarm::msg::kTopicSwarmState,
                                                               swarm::msg::kQosStreamWriter);
   swarm::dds::Reader<ControlCommand, ControlCommandPubSubType> reader(
-      participant, swarm::msg::kTopicCommand, swarm::msg::kQosStreamReader,
+      participant, swarm::msg::vehicle_command_topic(1), swarm::msg::kQosStreamReader,
       [&](const ControlCommand& c, const auto&) {
         {
           std::lock_guard<std::mutex> lock(mutex);
@@ -103,7 +103,7 @@ int ping(swarm::dds::Participant& participant, int vehicles, int count, int warm
         }
         answered_cv.notify_one();
       },
-      nullptr, nullptr, swarm::msg::kCommandPartitionAll);
+      nullptr, nullptr);
   const auto start = Clock::now();
   while (!stop.load() && (writer.matched() < 1 || reader.matched() < 1)) {
     if (Clock::now() - start > std::chrono::seconds(30)) {
