@@ -2,8 +2,8 @@
 # The field comments are the IDL's (units, frames, equation numbers).
 uint32 vehicle_id
 uint64 sequence_number  # per-agent counter, +1 per published command
-uint64 state_tick  # SwarmState.tick this command answers (latency, lockstep)
-int64 state_wall_stamp_ns  # SwarmState.wall_stamp_ns it answers, copied back
+uint64 state_tick  # VehicleView.tick this command answers (latency, lockstep)
+int64 state_wall_stamp_ns  # VehicleView.wall_stamp_ns it answers, copied back
 float64 thrust  # N, u of eqs. (2)-(4), (27); >= 0
 float64 tau_theta  # rad/s^2, pitch input of eq. (6), (49)
 float64 tau_phi  # rad/s^2, roll input of eq. (7), (57)

@@ -7,4 +7,4 @@ uint32 OBSTACLE_REMOVE=2
 uint64 revision
 uint32 last_action  # what changed to produce this revision (for logs)
 uint32 last_obstacle_id  # which obstacle it changed (0: none / initial set)
-Obstacle[<=256] obstacles
+Obstacle[<=256] obstacles  # bound = kObstaclesMax

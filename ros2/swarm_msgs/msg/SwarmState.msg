@@ -11,5 +11,4 @@ uint64 obstacles_revision
 float64 real_time_factor  # simulated s per wall s over the last >= 1 s of wall time (0: none yet)
 uint64 late_ticks  # realtime: ticks so far that started > 1 period late (each one slipped the schedule)
 uint64 slow_windows  # realtime: 1 s windows so far whose factor was < 0.95 x the requested one
-VehicleState[<=256] vehicles
-StateView[<=256] views
+VehicleState[<=4096] vehicles  # ascending vehicle_id; bound = kVehiclesMax

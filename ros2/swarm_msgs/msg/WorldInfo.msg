@@ -2,7 +2,7 @@
 # The field comments are the IDL's (units, frames, equation numbers).
 string<=64 scenario  # scenario name
 uint32 world_epoch  # as in SwarmState
-uint32[<=512] vehicle_ids
+uint32[<=4096] vehicle_ids  # bound = kVehiclesMax
 float64 x_min  # m, world limits
 float64 x_max
 float64 y_min
