@@ -8,11 +8,12 @@
 #       governance.p7s permissions.p7s       signed by the permissions CA (permissions.xml: readable copy)
 # <name> is sim_world, ground_station, observer and agent_<id> for every vehicle
 # id of the scenario. The permissions follow idl/swarm.idl (topic names are read
-# from it): sim_world publishes the states, world info, events and the initial
-# mission and reads every vehicle's commands; agent_<id> publishes its own
-# vehicle's commands (partition vehicle_<id>) and its status and reads states,
-# mission and world info; ground_station publishes the mission and records;
-# observer records only (its one writer is the recorder's acknowledgement).
+# from it): sim_world publishes the states, every vehicle's view, world info,
+# events and the initial mission and reads every vehicle's commands; agent_<id>
+# publishes its own vehicle's command topic (swarm/vehicle_<id>/command) and its
+# status and reads its own vehicle's view, the mission and world info;
+# ground_station publishes the mission and records; observer records only (its
+# one writer is the recorder's acknowledgement).
 #
 # Re-running keeps every existing key and certificate (a changed scenario
 # gets the missing participants) and rewrites governance and permissions.
@@ -85,11 +86,14 @@ topic() {
   [ -n "$name" ] || die "constant $1 not found in $IDL"
   echo "$name"
 }
-T_STATE="$(topic kTopicSwarmState)"; T_COMMAND="$(topic kTopicCommand)"; T_STATUS="$(topic kTopicAgentStatus)"
+T_STATE="$(topic kTopicSwarmState)"; T_STATUS="$(topic kTopicAgentStatus)"
 T_GOAL="$(topic kTopicGoal)"; T_OBSTACLES="$(topic kTopicObstacles)"; T_FORMATION="$(topic kTopicFormation)"
 T_EVENT="$(topic kTopicWorldEvent)"; T_INFO="$(topic kTopicWorldInfo)"; T_ACK="$(topic kTopicRecorderAck)"
 T_BATCH="$(topic kTopicStateBatch)"; T_COMMAND_BATCH="$(topic kTopicCommandBatch)"
-P_PREFIX="$(topic kCommandPartitionPrefix)"; P_ALL="$(topic kCommandPartitionAll)"
+# Vehicle <id>'s topics: prefix + id + suffix ("swarm/vehicle_3/view").
+T_VEHICLE="$(topic kTopicVehiclePrefix)"; T_VIEW_SUFFIX="$(topic kTopicViewSuffix)"; T_COMMAND_SUFFIX="$(topic kTopicCommandSuffix)"
+view_topic() { echo "$T_VEHICLE$1$T_VIEW_SUFFIX"; }
+command_topic() { echo "$T_VEHICLE$1$T_COMMAND_SUFFIX"; }
 MISSION=("$T_GOAL" "$T_OBSTACLES" "$T_FORMATION")
 
 mkdir -p "$DIR/ca" || die "cannot create $DIR/ca"
@@ -169,18 +173,24 @@ XML
 # ---- permissions ----------------------------------------------------------------
 NOT_BEFORE="$(date -u -d "-1 day" +%Y-%m-%dT%H:%M:%S)"  # a day of clock skew between hosts
 NOT_AFTER="$(date -u -d "+$DAYS days" +%Y-%m-%dT%H:%M:%S)"
-# One <allow_rule> per (direction, topics, partition): Fast DDS takes the first
-# rule whose topics match and checks the partitions of that rule only, so a
-# grant of "command in vehicle_2" never mixes with "status in the default partition".
-rule() {  # publish|subscribe PARTITION TOPIC...
-  local dir="$1" part="$2"; shift 2
+# One <allow_rule> per direction and set of topics. Access is decided by topic
+# alone (each vehicle has its own command and view topics): every rule allows
+# any partition ("*", which also matches the default, empty one), so no
+# partition change of a permitted endpoint (publisher/subscriber QoS, mutable
+# after creation) is ever refused by a peer. Fast DDS 2.9 re-checks a matched
+# endpoint when its partitions change, and refusing one cut a secured
+# simulator off from part of the swarm (docs/security.md); with topics as the
+# boundary there is nothing to refuse. Topic names are fnmatch patterns (Fast
+# DDS 2.9: fnmatch(pattern, name, FNM_NOESCAPE), so "*" also matches "/").
+rule() {  # publish|subscribe TOPIC...
+  local dir="$1"; shift
   echo "      <allow_rule>"
   echo "        <domains><id_range><min>$DMIN</min><max>$DMAX</max></id_range></domains>"
   echo "        <$dir>"
   echo "          <topics>"
   for t in "$@"; do echo "            <topic>$t</topic>"; done
   echo "          </topics>"
-  [ -n "$part" ] && echo "          <partitions><partition>$part</partition></partitions>"
+  echo "          <partitions><partition>*</partition></partitions>"
   echo "        </$dir>"
   echo "      </allow_rule>"
 }
@@ -216,37 +226,41 @@ write_permissions() {  # name (rules on stdin)
 # the dashboard shows, and the batches it records), statuses, events, the world
 # info and the mission; it acknowledges ticks in lockstep.
 recorder_rules() {
-  rule subscribe "" "$T_STATE" "$T_BATCH" "$T_STATUS" "$T_EVENT" "$T_INFO" "${MISSION[@]}"
-  rule publish "" "$T_ACK"
+  rule subscribe "$T_STATE" "$T_BATCH" "$T_STATUS" "$T_EVENT" "$T_INFO" "${MISSION[@]}"
+  rule publish "$T_ACK"
 }
 
+# sim_world: every vehicle's view and command topic, by pattern
+# ("swarm/vehicle_*/view"), so the credentials fit any scenario. The command
+# batch (swarm/command_batch) only to read: no agent may publish it, a secured
+# swarm runs one vehicle per agent process.
 make_identity sim_world
 {
-  rule publish "" "$T_STATE" "$T_BATCH" "$T_EVENT" "$T_INFO" "${MISSION[@]}"
-  rule subscribe "$P_ALL" "$T_COMMAND" "$T_COMMAND_BATCH"
-  rule subscribe "" "$T_ACK" "${MISSION[@]}"
+  rule publish "$T_STATE" "$T_BATCH" "$T_EVENT" "$T_INFO" "$(view_topic '*')" "${MISSION[@]}"
+  rule subscribe "$(command_topic '*')" "$T_COMMAND_BATCH" "$T_ACK" "${MISSION[@]}"
 } | write_permissions sim_world
 
 make_identity ground_station
 {
   recorder_rules
-  rule publish "" "${MISSION[@]}"
+  rule publish "${MISSION[@]}"
 } | write_permissions ground_station
 
 make_identity observer
 recorder_rules | write_permissions observer
 
+# agent_<id>: its own vehicle's view and command topics, literally (no pattern:
+# "swarm/vehicle_1/command" matches neither vehicle 12's nor any other).
 for id in "${IDS[@]}"; do
   make_identity "agent_$id"
   {
-    rule publish "$P_PREFIX$id" "$T_COMMAND"
-    rule publish "" "$T_STATUS"
-    rule subscribe "" "$T_STATE" "$T_INFO" "${MISSION[@]}"
+    rule publish "$(command_topic "$id")" "$T_STATUS"
+    rule subscribe "$(view_topic "$id")" "$T_INFO" "${MISSION[@]}"
   } | write_permissions "agent_$id"
 done
 for ((i = 1; i <= PROBES; i++)); do
   make_identity "probe_$i"
-  { rule publish "" "probe/*"; rule subscribe "" "probe/*"; } | write_permissions "probe_$i"
+  { rule publish "probe/*"; rule subscribe "probe/*"; } | write_permissions "probe_$i"
 done
 rm -f "$CA/identity_ca.srl"
 # The folders to their processes' user: each holds one participant's key
