@@ -83,9 +83,9 @@ TEST(Security, BadCredentialsAreRefusedAtStart) {
     std::string name, folder, file, reason;
   };
   std::vector<Case> cases;
-  {  // permissions edited after signing: agent 1 grants itself every vehicle
+  {  // permissions edited after signing: agent 1 grants itself every vehicle's command topic
     const std::string d = copy_of("agent_1", dir, "tampered_permissions");
-    replace_in_file(d + "/permissions.p7s", "<partition>vehicle_1</partition>", "<partition>vehicle_*</partition>");
+    replace_in_file(d + "/permissions.p7s", "<topic>swarm/vehicle_1/command</topic>", "<topic>swarm/vehicle_*/command</topic>");
     cases.push_back({"tampered permissions", d, "permissions.p7s", "signature does not verify"});
   }
   {  // governance edited after signing: read access control off
@@ -194,26 +194,48 @@ TEST(Security, OnlyWhoMay) {
                 dir + "/plain_goal.log", &out),
             4) << out;  // "no running swarm found"
 
-  // 3. agent_2's credentials: not vehicle 1's commands, not the goal.
+  // 3. agent_2's credentials: its own vehicle's topics only. Not vehicle 1's
+  // command topic, not vehicle 1's view nor the whole swarm's states, not the goal.
   const std::string agent2 = pki.of("agent_2");
-  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "command", "--vehicle", "1", "--partition", "vehicle_1"},
-                dir + "/agent2_vehicle1.log", &out),
+  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "command", "--vehicle", "1"}, dir + "/agent2_vehicle1.log", &out),
             3) << out;
-  EXPECT_NE(out.find("refused: not permitted to publish swarm/command in partition vehicle_1"), std::string::npos) << out;
+  EXPECT_NE(out.find("refused: not permitted to publish swarm/vehicle_1/command with"), std::string::npos) << out;
+  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "listen", "--view-of", "1"}, dir + "/agent2_view1.log", &out), 3)
+      << out;
+  EXPECT_NE(out.find("refused: not permitted to subscribe to swarm/vehicle_1/view with"), std::string::npos) << out;
+  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "listen"}, dir + "/agent2_states.log", &out), 3) << out;
+  EXPECT_NE(out.find("refused: not permitted to subscribe to swarm/state with"), std::string::npos) << out;
+  // Its own view it reads (the control for the two refusals above).
+  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "--seconds", "3", "listen", "--view-of", "2"},
+                dir + "/agent2_view2.log", &out),
+            0) << out;
+  EXPECT_NE(out.find("listen: "), std::string::npos) << out;
+  EXPECT_EQ(out.find("listen: 0 views"), std::string::npos) << out;
   // Nor a command batch, not even for its own vehicle: no agent may publish
   // swarm/command_batch (a secured swarm runs one vehicle per process).
-  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "command", "--vehicle", "2", "--partition", "vehicle_2",
-                 "--batch"},
+  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "command", "--vehicle", "2", "--batch"},
                 dir + "/agent2_batch.log", &out),
             3) << out;
   EXPECT_NE(out.find("refused: not permitted to publish swarm/command_batch in partition vehicle_2"), std::string::npos) << out;
   EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "goal", "--x", "9", "--y", "9"}, dir + "/agent2_goal.log", &out), 3)
       << out;
   EXPECT_NE(out.find("refused: not permitted to publish swarm/mission/goal"), std::string::npos) << out;
-  // The partition switch (a writer of agent_2's moved to vehicle_1 by a QoS
-  // change, security_rogue --switch-to) is not flown here: its outcome is a
-  // race in Fast DDS 2.9 (docs/security.md, "Known weaknesses"), and in one
-  // run of the whole suite it cut vehicle 1's own command stream.
+  // What it may create, turned against vehicle 1: a writer on its own command
+  // topic (swarm/vehicle_2/command) writes commands with vehicle_id 1 for 1 s
+  // (sim_world refuses them: that topic is vehicle 2's), then its publisher
+  // moves to partition vehicle_1 by a QoS change. Every grant allows any
+  // partition, so no peer refuses the moved writer (refusing a matched one
+  // cut a secured simulator off from part of the swarm in Fast DDS 2.9,
+  // docs/security.md); it now matches no reader, and its topic is still
+  // vehicle 2's. Vehicle 1 flies on (checked at the end), and the recorders
+  // keep every tick.
+  EXPECT_EQ(run({exe_rogue(), "--domain", d, "--security", agent2, "--seconds", "4", "command", "--vehicle", "1", "--topic-of", "2",
+                 "--switch-to", "vehicle_1"},
+                dir + "/agent2_switch.log", &out, 90),
+            0) << out;
+  EXPECT_NE(out.find("matched before the switch: 1 readers"), std::string::npos) << out;
+  EXPECT_NE(out.find("partition (none) -> vehicle_1: accepted"), std::string::npos) << out;
+  EXPECT_NE(out.find(", 0 at the end"), std::string::npos) << out;
 
   // 4. The observer records but cannot inject.
   EXPECT_NE(run({exe("ground_station/ground_station"), "--domain", d, "--wait", "30", "--security", pki.of("observer"), "goal",
@@ -238,9 +260,10 @@ TEST(Security, OnlyWhoMay) {
   EXPECT_EQ(s["collisions"].get<int>(), 0);
   EXPECT_TRUE(s["settled"].get<bool>()) << s.dump();
   for (const auto& p : s["pairs"]) EXPECT_NEAR(p["distance_m"].get<double>(), 2.0, 0.1) << p.dump();
-  // Nothing reached the simulator as another vehicle's command.
+  // The rogue's commands for vehicle 1 reached the simulator on vehicle 2's
+  // topic and were refused there (100 Hz for 1 s before the switch).
   const auto stats = read_json(dir + "/sim_stats.json");
-  EXPECT_EQ(stats["commands_refused_foreign_partition"].get<int>(), 0) << stats.dump();
+  EXPECT_GT(stats["commands_refused_foreign_partition"].get<int>(), 0) << stats.dump();
   // The observer has the whole run: every state tick the ground station has
   // (lockstep waits for both recorders' acknowledgements).
   const auto o = read_json(observed + "/summary.json");
@@ -384,7 +407,7 @@ WireResult fly_and_capture(const std::string& name, int domain, const std::strin
   // apart. Everything else (discovery, liveliness, samples) must name none.
   const std::string handshake = "DDS:Auth:PKI-DH:1.0+";
   r.handshakes = capture.containing(handshake);
-  for (const char* topic : {"swarm/state", "swarm/command", "swarm/mission/goal", "swarm/agent_status", "swarm/world_info"})
+  for (const char* topic : {"swarm/state", "swarm/vehicle_", "swarm/mission/goal", "swarm/agent_status", "swarm/world_info"})
     r.topic_names += capture.containing(topic, handshake);
   r.goal_x = capture.containing(std::string(reinterpret_cast<const char*>(&x), sizeof x));
   r.goal_y = capture.containing(std::string(reinterpret_cast<const char*>(&y), sizeof y));

@@ -21,7 +21,7 @@ import sys
 iface, domain, stopfile, out = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
 low = 7400 + 250 * domain
 high = low + 249
-topics = [b"swarm/state", b"swarm/command", b"swarm/mission/goal", b"swarm/agent_status", b"swarm/world_info"]
+topics = [b"swarm/state", b"swarm/vehicle_", b"swarm/mission/goal", b"swarm/agent_status", b"swarm/world_info"]
 goal = [struct.pack("<d", 2.71828), struct.pack("<d", -1.41421)]
 handshake = b"DDS:Auth:PKI-DH:1.0+"
 
