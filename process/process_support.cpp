@@ -191,6 +191,14 @@ dds::ParticipantOptions participant_options(const CommonFlags& f, const std::str
   if (o.ros2_names && !o.security_dir.empty())
     throw UsageError("--ros2-names (or SWARM_ROS2_NAMES=1) with --security (or SWARM_SECURITY): not supported, the "
                      "permission documents grant the swarm/... topic names, not ROS 2's rt/swarm/... (docs/interop.md)");
+  // Fast DDS 2.9's discovery server and client never start the authentication
+  // handshake (only its simple discovery does), and a secured participant's
+  // GUID prefix comes from its certificate, so it cannot be the server its
+  // clients name: a secured swarm would never match (docs/security.md).
+  if (!o.discovery_servers.empty() && !o.security_dir.empty())
+    throw UsageError("--discovery-server (or SWARM_DISCOVERY_SERVER) with --security (or SWARM_SECURITY): not supported, "
+                     "Fast DDS 2.9 authenticates no peer found through a discovery server, so nothing would match; a "
+                     "secured swarm discovers by multicast or --peers (docs/security.md)");
   // A discovery server means another network: lan unless a transport was chosen.
   const bool transport_chosen = !f.transport.empty() || value("SWARM_TRANSPORT");
   if (!o.discovery_servers.empty() && !transport_chosen) o.transport = dds::Transport::kLan;

@@ -150,6 +150,14 @@ TEST(Security, BadCredentialsAreRefusedAtStart) {
                 dir + "/sim_world.log", &out),
             2) << out;
   EXPECT_NE(out.find("cert.pem: not signed by identity_ca.pem"), std::string::npos) << out;
+  // Good credentials with a discovery server: Fast DDS 2.9 would authenticate
+  // no peer (docs/security.md), so the combination is refused in one line.
+  EXPECT_EQ(run({exe("agents/agent"), scenario("paper_delta.yaml"), "--id", "1", "--domain", "184", "--security", pki.of("agent_1"),
+                 "--discovery-server", "127.0.0.1:11811"},
+                dir + "/discovery_server.log", &out),
+            2) << out;
+  EXPECT_NE(out.find("--discovery-server (or SWARM_DISCOVERY_SERVER) with --security"), std::string::npos) << out;
+  EXPECT_LE(std::count(out.begin(), out.end(), '\n'), 1) << out;
 }
 
 // While a secured swarm flies: who may do what. The flight has no set end
