@@ -16,6 +16,10 @@
  *   - publish an out-of-limits goal (--bad-goal-tick) that every process
  *     refuses: goal_revision never reaches it, every agent counts a rejected
  *     sample in its AgentStatus;
+ *   - read one vehicle's view (--view-of ID, swarm/vehicle_<ID>/view): its own
+ *     state at each tick equals that vehicle's entry of swarm/state at the same
+ *     tick, its neighbours are other vehicles in ascending id, none from a
+ *     later tick;
  *   - see that every swarm endpoint announces data representation XCDR1 only.
  *
  * Transport: whatever CYCLONEDDS_URI configures (tests/interop/cyclone_udp.xml
@@ -38,7 +42,7 @@
 #include "dds/dds.h"
 #include "swarm.h" /* idlc's output for idl/swarm.idl */
 
-#define MAX_VEHICLES 256
+#define MAX_VEHICLE_ID 4096 /* agent statuses are tracked for vehicle ids 1..this */
 
 typedef struct {
   int domain;
@@ -52,6 +56,7 @@ typedef struct {
   double idle_s;      /* wall seconds without a state after the first: the flight ended */
   long min_ticks;     /* fewer distinct ticks than this is a failure */
   bool ack;           /* acknowledge ticks as a lockstep recorder */
+  long view_of;       /* read this vehicle's view topic too; 0: none */
 } Options;
 
 static int failures = 0;
@@ -70,7 +75,7 @@ static int usage(const char *msg) {
   fprintf(stderr,
           "cyclone_peer: %s\n"
           "usage: cyclone_peer --domain D [--ros2-names] [--states FILE] [--goal X,Y --goal-tick T]\n"
-          "                    [--bad-goal-tick T] [--min-ticks N] [--no-ack] [--timeout S] [--idle S]\n"
+          "                    [--bad-goal-tick T] [--min-ticks N] [--no-ack] [--view-of ID] [--timeout S] [--idle S]\n"
           "  transport: CYCLONEDDS_URI (tests/interop/cyclone_udp.xml, cyclone_lan.xml)\n",
           msg);
   return 2;
@@ -130,6 +135,8 @@ static int parse_options(int argc, char **argv, Options *o) {
       if (!parse_long(v, &o->bad_goal_tick)) return usage("--bad-goal-tick: a tick number");
     } else if (strcmp(a, "--min-ticks") == 0) {
       if (!parse_long(v, &o->min_ticks)) return usage("--min-ticks: a count");
+    } else if (strcmp(a, "--view-of") == 0) {
+      if (!parse_long(v, &o->view_of) || o->view_of == 0 || o->view_of > 0xffffffffL) return usage("--view-of: a vehicle id >= 1");
     } else if (strcmp(a, "--timeout") == 0) {
       if (!parse_double(v, &o->timeout_s) || o->timeout_s <= 0) return usage("--timeout: seconds > 0");
     } else if (strcmp(a, "--idle") == 0) {
@@ -145,7 +152,7 @@ static int parse_options(int argc, char **argv, Options *o) {
 }
 
 /* ---- Names ----------------------------------------------------------------
- * Default: the IDL's topic names and idlc's type names (swarm::msg::v1::X).
+ * Default: the IDL's topic names and idlc's type names (swarm::msg::v2::X).
  * --ros2-names: "rt/" + topic, and ROS 2's DDS type name of package swarm_msgs,
  * swarm_msgs::msg::dds_::X_ (what rmw_cyclonedds_cpp registers for a .msg X). */
 typedef struct {
@@ -227,11 +234,11 @@ static dds_entity_t make_writer(dds_entity_t pp, dds_entity_t topic, dds_qos_t *
   return checked(dds_create_writer(pp, topic, q, NULL), q, "writer");
 }
 
-static const char *mode_name(swarm_msg_v1_VehicleMode m) {
+static const char *mode_name(swarm_msg_v2_VehicleMode m) {
   switch (m) {
-    case swarm_msg_v1_VEHICLE_WAITING: return "waiting";
-    case swarm_msg_v1_VEHICLE_ACTIVE: return "active";
-    case swarm_msg_v1_VEHICLE_FAILSAFE: return "failsafe";
+    case swarm_msg_v2_VEHICLE_WAITING: return "waiting";
+    case swarm_msg_v2_VEHICLE_ACTIVE: return "active";
+    case swarm_msg_v2_VEHICLE_FAILSAFE: return "failsafe";
   }
   return "unknown";
 }
@@ -242,9 +249,9 @@ static void csv(FILE *f, double v) {
   if (isfinite(v)) fprintf(f, "%.9g", v);
 }
 
-static void write_state(FILE *f, const swarm_msg_v1_SwarmState *s) {
+static void write_state(FILE *f, const swarm_msg_v2_SwarmState *s) {
   for (uint32_t i = 0; i < s->vehicles._length; ++i) {
-    const swarm_msg_v1_VehicleState *v = &s->vehicles._buffer[i];
+    const swarm_msg_v2_VehicleState *v = &s->vehicles._buffer[i];
     csv(f, s->sim_time);
     fprintf(f, ",%" PRIu32 ",", v->vehicle_id);
     csv(f, v->position.x); fputc(',', f);
@@ -293,6 +300,59 @@ static void check_representations(dds_entity_t builtin, const char *kind, bool r
   if (n > 0) dds_return_loan(builtin, samples, n);
 }
 
+/* One vehicle's view against the states: the views' own states by tick (a
+ * ring deeper than any lag between a view and the batch holding its tick). */
+enum { VIEW_RING = 4096 };
+typedef struct {
+  bool has[VIEW_RING];
+  uint64_t tick[VIEW_RING];
+  swarm_msg_v2_VehicleState own[VIEW_RING];
+  long views, malformed, compared, equal;
+} ViewCheck;
+
+static bool same_vec(const swarm_msg_v2_Vec3 *a, const swarm_msg_v2_Vec3 *b) {
+  return a->x == b->x && a->y == b->y && a->z == b->z;
+}
+static bool same_state(const swarm_msg_v2_VehicleState *a, const swarm_msg_v2_VehicleState *b) {
+  return a->vehicle_id == b->vehicle_id && same_vec(&a->position, &b->position) && same_vec(&a->velocity, &b->velocity) &&
+         same_vec(&a->euler, &b->euler) && same_vec(&a->euler_rates, &b->euler_rates) && a->mode == b->mode;
+}
+
+static void take_view(ViewCheck *c, const swarm_msg_v2_VehicleView *v, uint32_t id) {
+  ++c->views;
+  bool ok = v->own.vehicle_id == id;
+  uint32_t previous = 0;
+  for (uint32_t k = 0; k < v->neighbours._length; ++k) {
+    const swarm_msg_v2_NeighbourState *n = &v->neighbours._buffer[k];
+    ok = ok && n->state.vehicle_id > previous && n->state.vehicle_id != id && n->state_tick <= v->tick;
+    previous = n->state.vehicle_id;
+  }
+  if (!ok) {
+    if (c->malformed++ < 3)
+      printf("cyclone: view of tick %" PRIu64 " malformed: own id %" PRIu32 ", %" PRIu32 " neighbours\n", v->tick, v->own.vehicle_id,
+             v->neighbours._length);
+    return;
+  }
+  const size_t slot = (size_t)(v->tick % VIEW_RING);
+  c->has[slot] = true;
+  c->tick[slot] = v->tick;
+  c->own[slot] = v->own;
+}
+
+static void compare_view(ViewCheck *c, const swarm_msg_v2_SwarmState *s, uint32_t id) {
+  const size_t slot = (size_t)(s->tick % VIEW_RING);
+  if (!c->has[slot] || c->tick[slot] != s->tick) return; /* no view of this tick (lost, or not yet taken) */
+  for (uint32_t i = 0; i < s->vehicles._length; ++i) {
+    if (s->vehicles._buffer[i].vehicle_id != id) continue;
+    ++c->compared;
+    if (same_state(&c->own[slot], &s->vehicles._buffer[i]))
+      ++c->equal;
+    else if (c->compared - c->equal <= 3)
+      printf("cyclone: view of tick %" PRIu64 ": own state differs from swarm/state's vehicle %" PRIu32 "\n", s->tick, id);
+    return;
+  }
+}
+
 int main(int argc, char **argv) {
   Options o;
   const int parsed = parse_options(argc, argv, &o);
@@ -320,15 +380,15 @@ int main(int argc, char **argv) {
   /* A recorder (--ack) reads the reliable batches every tick is in, as the
    * ground station's recorder does; otherwise the live swarm/state stream. */
   if (o.ack)
-    name_type(&t_state, &swarm_msg_v1_SwarmStateBatch_desc, swarm_msg_kTopicStateBatch, o.ros2_names);
+    name_type(&t_state, &swarm_msg_v2_SwarmStateBatch_desc, swarm_msg_kTopicStateBatch, o.ros2_names);
   else
-    name_type(&t_state, &swarm_msg_v1_SwarmState_desc, swarm_msg_kTopicSwarmState, o.ros2_names);
-  name_type(&t_ack, &swarm_msg_v1_RecorderAck_desc, swarm_msg_kTopicRecorderAck, o.ros2_names);
-  name_type(&t_goal, &swarm_msg_v1_Goal_desc, swarm_msg_kTopicGoal, o.ros2_names);
-  name_type(&t_formation, &swarm_msg_v1_Formation_desc, swarm_msg_kTopicFormation, o.ros2_names);
-  name_type(&t_obstacles, &swarm_msg_v1_ObstacleSet_desc, swarm_msg_kTopicObstacles, o.ros2_names);
-  name_type(&t_info, &swarm_msg_v1_WorldInfo_desc, swarm_msg_kTopicWorldInfo, o.ros2_names);
-  name_type(&t_status, &swarm_msg_v1_AgentStatus_desc, swarm_msg_kTopicAgentStatus, o.ros2_names);
+    name_type(&t_state, &swarm_msg_v2_SwarmState_desc, swarm_msg_kTopicSwarmState, o.ros2_names);
+  name_type(&t_ack, &swarm_msg_v2_RecorderAck_desc, swarm_msg_kTopicRecorderAck, o.ros2_names);
+  name_type(&t_goal, &swarm_msg_v2_Goal_desc, swarm_msg_kTopicGoal, o.ros2_names);
+  name_type(&t_formation, &swarm_msg_v2_Formation_desc, swarm_msg_kTopicFormation, o.ros2_names);
+  name_type(&t_obstacles, &swarm_msg_v2_ObstacleSet_desc, swarm_msg_kTopicObstacles, o.ros2_names);
+  name_type(&t_info, &swarm_msg_v2_WorldInfo_desc, swarm_msg_kTopicWorldInfo, o.ros2_names);
+  name_type(&t_status, &swarm_msg_v2_AgentStatus_desc, swarm_msg_kTopicAgentStatus, o.ros2_names);
   printf("cyclone: domain %d, state topic %s, type %s\n", o.domain, t_state.topic_name, t_state.type_name);
 
   /* Streams: best-effort, volatile (swarm_stream_*); as a recorder (--ack)
@@ -352,6 +412,18 @@ int main(int argc, char **argv) {
    * 1 s lease). We acknowledge every tick, more often than needed. */
   dds_entity_t ack_writer = 0;
   if (o.ack) ack_writer = make_writer(pp, make_topic(pp, &t_ack), qos_of(false, false, 1, false, true));
+  /* One vehicle's view (swarm_vehicle_reader: best-effort, volatile; keep-all
+   * here, so no view is overwritten between two takes). */
+  dds_entity_t view_reader = 0;
+  static ViewCheck view_check;
+  if (o.view_of) {
+    NamedType t_view;
+    char topic[96];
+    snprintf(topic, sizeof topic, "%s%ld%s", swarm_msg_kTopicVehiclePrefix, o.view_of, swarm_msg_kTopicViewSuffix);
+    name_type(&t_view, &swarm_msg_v2_VehicleView_desc, topic, o.ros2_names);
+    view_reader = make_reader(pp, make_topic(pp, &t_view), qos_of(false, false, 0, true, false));
+    printf("cyclone: view topic %s, type %s\n", t_view.topic_name, t_view.type_name);
+  }
   const dds_entity_t goal_writer = make_writer(pp, goal_topic, qos_of(true, true, 1, false, false));
 
   const dds_entity_t pub_builtin = dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, NULL, NULL);
@@ -360,6 +432,7 @@ int main(int argc, char **argv) {
   const dds_entity_t ws = dds_create_waitset(pp);
   dds_waitset_attach(ws, dds_create_readcondition(state_reader, DDS_ANY_STATE), 0);
   dds_waitset_attach(ws, dds_create_readcondition(status_reader, DDS_ANY_STATE), 0);
+  if (view_reader) dds_waitset_attach(ws, dds_create_readcondition(view_reader, DDS_ANY_STATE), 0);
 
   const double start = now_s();
   double last_state_at = 0;
@@ -373,8 +446,8 @@ int main(int argc, char **argv) {
   bool goal_applied = false, bad_published = false, lockstep = false;
   uint64_t bad_published_tick = 0;
   /* Per vehicle: samples_rejected before the bad goal, the latest seen, and whether a status came after. */
-  uint64_t rejected_before[MAX_VEHICLES + 1] = {0}, rejected_latest[MAX_VEHICLES + 1] = {0};
-  bool status_seen[MAX_VEHICLES + 1] = {false};
+  uint64_t rejected_before[MAX_VEHICLE_ID + 1] = {0}, rejected_latest[MAX_VEHICLE_ID + 1] = {0};
+  bool status_seen[MAX_VEHICLE_ID + 1] = {false};
   bool have_info = false;
   int pubs = 0, pubs_good = 0, subs = 0, subs_good = 0;
   bool representations_checked = false;
@@ -383,7 +456,7 @@ int main(int argc, char **argv) {
   void *samples[256] = {NULL};
   dds_sample_info_t infos[256];
   enum { MAX_TICKS = 256 * 16 };
-  static const swarm_msg_v1_SwarmState *ticks[MAX_TICKS];
+  static const swarm_msg_v2_SwarmState *ticks[MAX_TICKS];
   for (;;) {
     const double t = now_s();
     if (t - start > o.timeout_s) {
@@ -397,7 +470,7 @@ int main(int argc, char **argv) {
       samples[0] = NULL; /* loan */
       const int n = dds_take(info_reader, samples, infos, 1, 1);
       if (n > 0 && infos[0].valid_data) {
-        const swarm_msg_v1_WorldInfo *w = samples[0];
+        const swarm_msg_v2_WorldInfo *w = samples[0];
         x_max = w->x_max;
         have_info = true;
         printf("cyclone: world info: scenario '%s', %" PRIu32 " vehicles, x in [%g, %g], y in [%g, %g], %s\n", w->scenario,
@@ -411,13 +484,21 @@ int main(int argc, char **argv) {
     int n = dds_take(status_reader, samples, infos, 256, 256);
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
-      const swarm_msg_v1_AgentStatus *a = samples[i];
-      if (a->vehicle_id == 0 || a->vehicle_id > MAX_VEHICLES) continue;
+      const swarm_msg_v2_AgentStatus *a = samples[i];
+      if (a->vehicle_id == 0 || a->vehicle_id > MAX_VEHICLE_ID) continue;
       rejected_latest[a->vehicle_id] = a->samples_rejected;
       if (!bad_published) rejected_before[a->vehicle_id] = a->samples_rejected;
       status_seen[a->vehicle_id] = true;
     }
     if (n > 0) dds_return_loan(status_reader, samples, n);
+
+    if (view_reader) {
+      samples[0] = NULL; /* loan */
+      n = dds_take(view_reader, samples, infos, 256, 256);
+      for (int i = 0; i < n; ++i)
+        if (infos[i].valid_data) take_view(&view_check, samples[i], (uint32_t)o.view_of);
+      if (n > 0) dds_return_loan(view_reader, samples, n);
+    }
 
     samples[0] = NULL; /* loan */
 
@@ -430,16 +511,16 @@ int main(int argc, char **argv) {
         ticks[nticks++] = samples[i];
         continue;
       }
-      const swarm_msg_v1_SwarmStateBatch *b = samples[i];
+      const swarm_msg_v2_SwarmStateBatch *b = samples[i];
       for (uint32_t k = 0; k < b->states._length && nticks < MAX_TICKS; ++k) ticks[nticks++] = &b->states._buffer[k];
       /* Acknowledge as the recorder does: the last tick of each batch, on arrival. */
       if (b->states._length > 0 && b->states._buffer[b->states._length - 1].lockstep) {
-        swarm_msg_v1_RecorderAck ack = {.world_epoch = b->world_epoch, .tick = b->states._buffer[b->states._length - 1].tick};
+        swarm_msg_v2_RecorderAck ack = {.world_epoch = b->world_epoch, .tick = b->states._buffer[b->states._length - 1].tick};
         dds_write(ack_writer, &ack);
       }
     }
     for (int i = 0; i < nticks; ++i) {
-      const swarm_msg_v1_SwarmState *s = ticks[i];
+      const swarm_msg_v2_SwarmState *s = ticks[i];
       last_state_at = now_s();
       if (have_tick && s->world_epoch != epoch) {
         printf("cyclone: the simulator restarted (world epoch %" PRIu32 " -> %" PRIu32 ")\n", epoch, s->world_epoch);
@@ -458,6 +539,7 @@ int main(int argc, char **argv) {
       ++distinct_ticks;
       if (s->vehicles._length > vehicles_seen) vehicles_seen = s->vehicles._length;
       if (states_file) write_state(states_file, s);
+      if (view_reader) compare_view(&view_check, s, (uint32_t)o.view_of);
       if (!representations_checked && distinct_ticks == 50) {
         /* Mid-flight, while every process's endpoints are known. */
         representations_checked = true;
@@ -468,7 +550,7 @@ int main(int argc, char **argv) {
 
       if (o.has_goal && goal_rev_published == 0 && s->tick >= (uint64_t)o.goal_tick) {
         /* The next revision of the goal the simulator holds (a higher one replaces it). */
-        swarm_msg_v1_Goal g = {.revision = s->goal_revision + 1, .x = o.goal_x, .y = o.goal_y, .active = true};
+        swarm_msg_v2_Goal g = {.revision = s->goal_revision + 1, .x = o.goal_x, .y = o.goal_y, .active = true};
         const dds_return_t rc = dds_write(goal_writer, &g);
         goal_rev_published = g.revision;
         printf("cyclone: published goal revision %" PRIu64 " (%g, %g) at tick %" PRIu64 ": %s\n", g.revision, g.x, g.y,
@@ -481,7 +563,7 @@ int main(int argc, char **argv) {
       }
       if (goal_applied && !bad_published && o.bad_goal_tick >= 0 && s->tick >= (uint64_t)o.bad_goal_tick) {
         /* Out of the world limits: every process validates a goal and must refuse it. */
-        swarm_msg_v1_Goal g = {.revision = s->goal_revision + 1, .x = (have_info ? x_max : 1e3) + 100.0, .y = 0.0, .active = true};
+        swarm_msg_v2_Goal g = {.revision = s->goal_revision + 1, .x = (have_info ? x_max : 1e3) + 100.0, .y = 0.0, .active = true};
         const dds_return_t rc = dds_write(goal_writer, &g);
         bad_rev_published = g.revision;
         bad_published = true;
@@ -504,7 +586,7 @@ int main(int argc, char **argv) {
   samples[0] = NULL; /* loan */
   int n = dds_read(goal_reader, samples, infos, 1, 1);
   if (n > 0 && infos[0].valid_data) {
-    const swarm_msg_v1_Goal *g = samples[0];
+    const swarm_msg_v2_Goal *g = samples[0];
     snprintf(line, sizeof line, "mission goal: revision %" PRIu64 " (%g, %g) %s", g->revision, g->x, g->y,
              g->active ? "active" : "inactive");
     check(true, line);
@@ -515,7 +597,7 @@ int main(int argc, char **argv) {
   samples[0] = NULL; /* loan */
   n = dds_read(formation_reader, samples, infos, 1, 1);
   if (n > 0 && infos[0].valid_data) {
-    const swarm_msg_v1_Formation *f = samples[0];
+    const swarm_msg_v2_Formation *f = samples[0];
     snprintf(line, sizeof line, "mission formation: revision %" PRIu64 " '%s', %" PRIu32 " members, leader %" PRIu32
              ", %" PRIu32 " edges, first %g m, K %g, b %g",
              f->revision, f->name, f->member_ids._length, f->leader_id, f->edges._length,
@@ -528,7 +610,7 @@ int main(int argc, char **argv) {
   samples[0] = NULL; /* loan */
   n = dds_read(obstacle_reader, samples, infos, 1, 1);
   if (n > 0 && infos[0].valid_data) {
-    const swarm_msg_v1_ObstacleSet *s = samples[0];
+    const swarm_msg_v2_ObstacleSet *s = samples[0];
     snprintf(line, sizeof line, "mission obstacles: revision %" PRIu64 ", %" PRIu32 " obstacles", s->revision, s->obstacles._length);
     check(true, line);
   } else {
@@ -547,7 +629,7 @@ int main(int argc, char **argv) {
              bad_rev_published, bad_published_tick, max_goal_revision_seen, last_tick);
     check(bad_published && max_goal_revision_seen < bad_rev_published && last_tick > bad_published_tick + 100, line);
     int agents = 0, refused = 0;
-    for (uint32_t id = 1; id <= MAX_VEHICLES; ++id) {
+    for (uint32_t id = 1; id <= MAX_VEHICLE_ID; ++id) {
       if (!status_seen[id]) continue;
       ++agents;
       if (rejected_latest[id] > rejected_before[id]) ++refused;
@@ -555,6 +637,14 @@ int main(int argc, char **argv) {
     }
     snprintf(line, sizeof line, "out-of-limits goal refused by %d of %d agents (AgentStatus.samples_rejected)", refused, agents);
     check(bad_published && agents > 0 && refused == agents, line);
+  }
+
+  if (view_reader) {
+    snprintf(line, sizeof line, "view of vehicle %ld: %ld views (%ld malformed), %ld compared with swarm/state at the same tick, "
+             "%ld equal", o.view_of, view_check.views, view_check.malformed, view_check.compared, view_check.equal);
+    /* Best-effort views: not every tick's arrives; at least half must, and every one compared must agree. */
+    check(view_check.malformed == 0 && view_check.compared > 0 && view_check.compared >= distinct_ticks / 2 &&
+              view_check.equal == view_check.compared, line);
   }
 
   snprintf(line, sizeof line, "data representation XCDR1 stated by %d of %d writers and %d of %d readers on the swarm's topics",

@@ -1,8 +1,8 @@
 // Interop tier (label interop, DDS domains 79-84): the real sim_world, agents
 // and recorder (Fast DDS) fly paper_delta in lockstep while cyclone_peer (Cyclone
 // DDS, types compiled by idlc from the same idl/swarm.idl) takes part as a
-// lockstep recorder, reads the mission, publishes a goal and an out-of-limits
-// goal. docs/interop.md.
+// lockstep recorder, reads vehicle 1's view (swarm/vehicle_1/view), reads the
+// mission, publishes a goal and an out-of-limits goal. docs/interop.md.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -74,6 +74,8 @@ void fly_with_cyclone(const std::string& name, const InteropFlight& f) {
                                    std::to_string(kBadGoalTick),
                                    "--min-ticks",
                                    std::to_string(kDuration * 100 - 100),
+                                   "--view-of",
+                                   "1",
                                    "--timeout",
                                    "240"};
   if (f.ros2_names) peer.push_back("--ros2-names");
