@@ -129,7 +129,7 @@ TEST(WireFormat, TypeNamesCarryTheContractVersion) {
   ASSERT_EQ(writers.count(msg::kTopicSwarmState), 1u);
   EXPECT_EQ(writers.at(msg::kTopicSwarmState).type_name, "swarm::msg::v" + std::to_string(msg::kContractVersion) + "::SwarmState");
   ASSERT_EQ(readers.count(msg::kTopicGoal), 1u);
-  EXPECT_EQ(readers.at(msg::kTopicGoal).type_name, "swarm::msg::v1::Goal");
+  EXPECT_EQ(readers.at(msg::kTopicGoal).type_name, "swarm::msg::v2::Goal");
 }
 
 // Every writer and reader states data representation XCDR1, alone

@@ -397,7 +397,9 @@ WireResult fly_and_capture(const std::string& name, int domain, const std::strin
   Swarm swarm(dir, domain, scenario("paper_delta.yaml"));
   swarm.start_sim(with({"--clock", "lockstep", "--transport", "udp", "--min-state-readers", "4", "--duration", "0"}, sec("sim_world")));
   for (int id : {1, 2, 3}) swarm.start_agent(id, with({"--transport", "udp"}, sec("agent_" + std::to_string(id))));
-  swarm.start_recorder(dir + "/run", with({"--duration", "0", "--idle-timeout", "3", "--quiet", "--transport", "udp"}, sec("ground_station")));
+  // --idle-timeout also counts from the recorder's start until it finds the
+  // simulator: 10 s, as secured discovery under load took more than 3.
+  swarm.start_recorder(dir + "/run", with({"--duration", "0", "--idle-timeout", "10", "--quiet", "--transport", "udp"}, sec("ground_station")));
   EXPECT_TRUE(wait_for_sim_time(dir + "/run", 2.0, 90.0)) << read_text(dir + "/sim_world.log");
   EXPECT_EQ(swarm.inject(with({"--transport", "udp", "goal", "--x", "2.71828", "--y", "-1.41421"}, sec("ground_station")), "goal.log"), 0)
       << read_text(dir + "/goal.log");
