@@ -39,6 +39,7 @@ double planar_speed(const VehicleSnapshot& v) { return v.state.velocity.head<2>(
 
 SwarmNeighbourhood::SwarmNeighbourhood(const std::vector<VehicleSnapshot>& vehicles, const ControllerConfig& config)
     : vehicles_(vehicles),
+      safety_(config.safety),
       grid_(std::isfinite(config.safety.range) && config.safety.range > 0.0 ? config.safety.range : 1.0) {
   std::vector<Eigen::Vector2d> planar;
   planar.reserve(vehicles.size());
@@ -75,53 +76,77 @@ AgentCycleResult agent_cycle(VehicleId self, const std::vector<VehicleSnapshot>&
   return out;
 }
 
+void vehicles_within_reach(const VehicleSnapshot& me, const SwarmNeighbourhood& swarm, double interaction_m,
+                           std::vector<std::size_t>& interaction, std::vector<std::size_t>& safety) {
+  // The grid's candidates within the larger of the interaction distance and
+  // the safety layer's reach at the swarm's top speed; then each pair's own test.
+  const std::vector<VehicleSnapshot>& vehicles = swarm.vehicles();
+  const Vec2 position = me.state.position.head<2>();
+  const double own_speed = planar_speed(me);
+  const SafetyFilterParams& params = swarm.safety();
+  const bool safety_on = params.enabled;
+  const double reach =
+      std::max(interaction_m, safety_on ? safety_search_radius(params, own_speed + swarm.max_planar_speed()) : 0.0);
+  std::vector<std::size_t> near;
+  swarm.near(position, reach, near);
+  for (std::size_t i : near) {
+    const VehicleSnapshot& v = vehicles[i];
+    if (v.id == me.id) continue;
+    const double distance = (v.state.position.head<2>() - position).norm();
+    if (!(distance >= interaction_m)) interaction.push_back(i);
+    if (safety_on && !(distance > safety_search_radius(params, own_speed + planar_speed(v)))) safety.push_back(i);
+  }
+}
+
+void paper_law_reach(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation, PaperLawReach& out) {
+  out = PaperLawReach{};
+  const std::vector<VehicleSnapshot>& vehicles = swarm.vehicles();
+  std::vector<std::size_t>& potential = out.potential;
+  // Formation neighbours: the edges (pull, or lost and counted) and the bending rows.
+  for (std::size_t e = 0; e < formation.constrained.size(); ++e) {
+    if (e > 0 && formation.constrained[e].id == formation.constrained[e - 1].id) continue;
+    const std::size_t first = potential.size();
+    swarm.indices_of(formation.constrained[e].id, potential);
+    for (std::size_t k = first; k < potential.size(); ++k)
+      if (vehicles[potential[k]].id != self && vehicles[potential[k]].mode == VehicleMode::kFailsafe) ++out.neighbours_lost;
+  }
+  std::vector<std::size_t> mine;
+  swarm.indices_of(self, mine);
+  if (mine.empty()) {
+    potential.clear();
+    return;
+  }
+  out.self_found = true;
+  out.self_index = mine.back();
+  const VehicleSnapshot& me = vehicles[out.self_index];
+  if (!formation.bending.empty() && !formation.is_leader)
+    for (const BendingTriple& t : formation.bending)
+      for (VehicleId id : {t.m, t.j, t.k}) swarm.indices_of(id, potential);
+  // Within reach: the avoidance term (zero at or beyond its distance, the same
+  // test as avoidance_force) and the safety layer.
+  vehicles_within_reach(me, swarm, formation.collision_avoidance_distance, potential, out.safety);
+  std::sort(potential.begin(), potential.end());
+  potential.erase(std::unique(potential.begin(), potential.end()), potential.end());
+  potential.erase(std::remove_if(potential.begin(), potential.end(), [&](std::size_t i) { return vehicles[i].id == self; }),
+                  potential.end());
+}
+
 AgentCycleResult agent_cycle(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
                              const std::optional<Vec2>& goal, const std::vector<Obstacle>& obstacles,
                              const ControllerConfig& config) {
   AgentCycleResult out;
+  PaperLawReach reach;
+  paper_law_reach(self, swarm, formation, reach);
+  out.neighbours_lost = reach.neighbours_lost;
+  if (!reach.self_found) return out;
   const std::vector<VehicleSnapshot>& vehicles = swarm.vehicles();
-  std::vector<std::size_t> law_indices;
-  // Formation neighbours: the edges (pull, or lost and counted) and the bending rows.
-  for (std::size_t e = 0; e < formation.constrained.size(); ++e) {
-    if (e > 0 && formation.constrained[e].id == formation.constrained[e - 1].id) continue;
-    const std::size_t first = law_indices.size();
-    swarm.indices_of(formation.constrained[e].id, law_indices);
-    for (std::size_t k = first; k < law_indices.size(); ++k)
-      if (vehicles[law_indices[k]].id != self && vehicles[law_indices[k]].mode == VehicleMode::kFailsafe) ++out.neighbours_lost;
-  }
-  std::vector<std::size_t> mine;
-  swarm.indices_of(self, mine);
-  if (mine.empty()) return out;
-  const VehicleSnapshot& me = vehicles[mine.back()];
-  if (!formation.bending.empty() && !formation.is_leader)
-    for (const BendingTriple& t : formation.bending)
-      for (VehicleId id : {t.m, t.j, t.k}) swarm.indices_of(id, law_indices);
-  // Within reach: the avoidance term (zero at or beyond its distance, the same
-  // test as avoidance_force) and the safety layer (safety_search_radius for
-  // this pair's largest closing speed, below that of the swarm's fastest).
-  const Vec2 position = me.state.position.head<2>();
-  const double avoidance = formation.collision_avoidance_distance;
-  const double own_speed = planar_speed(me);
-  const bool safety = config.safety.enabled;
-  const double reach = std::max(avoidance, safety ? safety_search_radius(config.safety, own_speed + swarm.max_planar_speed()) : 0.0);
-  std::vector<std::size_t> near;
-  swarm.near(position, reach, near);
-  std::vector<const VehicleSnapshot*> safety_vehicles;
-  safety_vehicles.reserve(near.size());
-  for (std::size_t i : near) {
-    const VehicleSnapshot& v = vehicles[i];
-    if (v.id == self) continue;
-    const double distance = (v.state.position.head<2>() - position).norm();
-    if (!(distance >= avoidance)) law_indices.push_back(i);
-    if (safety && !(distance > safety_search_radius(config.safety, own_speed + planar_speed(v)))) safety_vehicles.push_back(&v);
-  }
-  std::sort(law_indices.begin(), law_indices.end());
-  law_indices.erase(std::unique(law_indices.begin(), law_indices.end()), law_indices.end());
-  std::vector<const VehicleSnapshot*> law;
-  law.reserve(law_indices.size());
-  for (std::size_t i : law_indices)
-    if (vehicles[i].id != self) law.push_back(&vehicles[i]);
-  fly(me, law, safety_vehicles, formation, goal, obstacles, config, out);
+  const auto pointers = [&](const std::vector<std::size_t>& indices) {
+    std::vector<const VehicleSnapshot*> out_pointers;
+    out_pointers.reserve(indices.size());
+    for (std::size_t i : indices) out_pointers.push_back(&vehicles[i]);
+    return out_pointers;
+  };
+  fly(vehicles[reach.self_index], pointers(reach.potential), pointers(reach.safety), formation, goal, obstacles, config, out);
   return out;
 }
 

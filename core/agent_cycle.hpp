@@ -39,13 +39,39 @@ class SwarmNeighbourhood {
   }
   // The largest planar speed in the state, m/s (NaN if any is not finite).
   double max_planar_speed() const { return max_planar_speed_; }
+  // The safety layer it was built for (config.safety).
+  const SafetyFilterParams& safety() const { return safety_; }
 
  private:
   const std::vector<VehicleSnapshot>& vehicles_;
+  SafetyFilterParams safety_;
   PlanarGrid grid_;
   std::vector<std::pair<VehicleId, std::size_t>> by_id_;  // sorted
   double max_planar_speed_ = 0.0;
 };
+
+// The vehicles near `me` in `swarm` that a law can be moved by, as indices
+// into swarm.vehicles(), ascending, `me`'s id excluded: `interaction` gets
+// those closer (planar) than `interaction_m` (NaN distances too), `safety`
+// those the safety layer may take in (safety_search_radius for the pair's
+// closing speed, the sum of their planar speeds: core/safety_filter.hpp).
+// Both are appended to.
+void vehicles_within_reach(const VehicleSnapshot& me, const SwarmNeighbourhood& swarm, double interaction_m,
+                           std::vector<std::size_t>& interaction, std::vector<std::size_t>& safety);
+
+// Every vehicle the paper's law at `self` looks at in `swarm`: what the grid
+// overload of agent_cycle flies on, and PaperLaw::needed_vehicles.
+struct PaperLawReach {
+  bool self_found = false;
+  std::size_t self_index = 0;  // into swarm.vehicles(): the last with self's id
+  // Eq. (26)'s vehicles, ascending, unique, self excluded: the formation
+  // neighbours (edges, bending rows when not the leader) and the vehicles
+  // within the avoidance distance.
+  std::vector<std::size_t> potential;
+  std::vector<std::size_t> safety;     // the safety layer's, ascending (vehicles_within_reach)
+  std::uint32_t neighbours_lost = 0;   // constrained neighbours in failsafe (counted even without self)
+};
+void paper_law_reach(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation, PaperLawReach& out);
 
 // The paper's law. `vehicles` holds every vehicle of the latest swarm state,
 // `self` among them. config.law is not read: this is the paper's law whatever it names.

@@ -10,6 +10,8 @@
 // in-process runner, so a lockstep run stays bit-identical to the in-process
 // reference.
 #include <cstdint>
+#include <deque>
+#include <optional>
 #include <vector>
 
 #include "core/agent_cycle.hpp"
@@ -38,6 +40,16 @@ void view_vehicles(const VehicleView& view, std::vector<VehicleSnapshot>& out);
 
 // Builds every agent's view, tick by tick. Keeps the states of the last ticks
 // a faulted link can still deliver (bounded by the input timeout).
+//
+// The view of i at tick k: i's own state of tick k; then, for every vehicle j
+// that law.needed_vehicles selects on tick k's states (the truth), the newest
+// state of j that has arrived over the link j -> i by tick k: the sample of
+// tick t arrives at t + delay / T and is acted on at the first tick boundary
+// at or after that (core/link_faults.hpp), unless it was lost; a state older
+// than the input timeout is not acted on, so a j with none newer is left out
+// and counted in neighbours_stale. A fault-free link gives j's state of tick k.
+// Link fates are PerLinkFaults': a pure function of (seed, receiver, sender,
+// tick), whichever views are asked for.
 class ViewBuilder {
  public:
   // `network` faults act per link j -> i on the neighbour entries; a disabled
@@ -49,6 +61,32 @@ class ViewBuilder {
   void add_tick(std::uint64_t k, const std::vector<VehicleSnapshot>& states);
   // The view of `self` at the latest added tick; `formation` is self's local formation.
   void view_for(VehicleId self, const LocalFormation& formation, VehicleView& out);
+
+  // Over every view built: needed neighbours whose sample of the view's own
+  // tick was lost on their link, and needed neighbours left out.
+  std::uint64_t states_lost() const { return states_lost_; }
+  std::uint64_t neighbours_stale() const { return neighbours_stale_; }
+  // Ticks of states held (at most the input timeout's worth + 1).
+  std::size_t ticks_held() const { return history_.size(); }
+
+ private:
+  struct Tick {
+    std::uint64_t tick;
+    std::vector<VehicleSnapshot> states;
+  };
+  const VehicleSnapshot* state_at(const Tick& tick, VehicleId id) const;
+  bool within_timeout(std::uint64_t state_tick, std::uint64_t k) const;
+
+  const ControlLaw& law_;
+  const ControllerConfig config_;
+  double period_s_;
+  double input_timeout_s_;
+  PerLinkFaults network_;
+  std::deque<Tick> history_;                        // oldest first; back(): the latest tick
+  std::optional<SwarmNeighbourhood> neighbourhood_;  // over history_.back().states
+  std::vector<std::size_t> needed_;                  // scratch
+  std::uint64_t states_lost_ = 0;
+  std::uint64_t neighbours_stale_ = 0;
 };
 
 }  // namespace swarm

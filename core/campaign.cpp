@@ -244,6 +244,10 @@ class MeasuredLaw final : public ControlLaw {
     max_speed_ = std::max(max_speed_, find_snapshot(view.self, view.vehicles)->state.velocity.head<2>().norm());
     return r;
   }
+  void needed_vehicles(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
+                       std::vector<std::size_t>& indices_out) const override {
+    law_->needed_vehicles(self, swarm, formation, indices_out);
+  }
   double take_max_speed() const { return std::exchange(max_speed_, 0.0); }
   double effort() const { return effort_; }
 

@@ -1,5 +1,8 @@
 #include "core/control_law.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 namespace swarm {
 
 const VehicleSnapshot* find_snapshot(VehicleId self, const std::vector<VehicleSnapshot>& vehicles) {
@@ -29,6 +32,46 @@ void apply_safety_layer(VehicleId self, const VehicleSnapshot& me, const std::ve
   for (const auto& v : vehicles)
     if (v.id != self) neighbours.push_back(&v);
   apply_safety_layer(me, neighbours, obstacles, config, forces);
+}
+
+namespace {
+
+void merge_sorted(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b, std::vector<std::size_t>& out) {
+  out.clear();
+  out.reserve(a.size() + b.size());
+  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+}
+
+void paper_law_needed(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
+                      std::vector<std::size_t>& indices_out) {
+  PaperLawReach reach;
+  paper_law_reach(self, swarm, formation, reach);
+  merge_sorted(reach.potential, reach.safety, indices_out);
+}
+
+}  // namespace
+
+void ControlLaw::needed_vehicles(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
+                                 std::vector<std::size_t>& indices_out) const {
+  paper_law_needed(self, swarm, formation, indices_out);
+}
+
+void PaperLaw::needed_vehicles(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
+                               std::vector<std::size_t>& indices_out) const {
+  paper_law_needed(self, swarm, formation, indices_out);
+}
+
+void FlockingLaw::needed_vehicles(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation&,
+                                  std::vector<std::size_t>& indices_out) const {
+  indices_out.clear();
+  std::vector<std::size_t> mine;
+  swarm.indices_of(self, mine);
+  if (mine.empty()) return;
+  std::vector<std::size_t> lattice, safety;
+  // flocking_acceleration skips a neighbour at or beyond r; the pair errors use the same cut.
+  vehicles_within_reach(swarm.vehicles()[mine.back()], swarm, config_.flocking.range_ratio * config_.flocking.lattice_distance,
+                        lattice, safety);
+  merge_sorted(lattice, safety, indices_out);
 }
 
 AgentCycleResult PaperLaw::compute(const AgentView& view) const {

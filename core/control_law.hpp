@@ -38,6 +38,16 @@ class ControlLaw {
   // The command for view.self. self_found = false (and a zero command) when
   // the view holds no state for it.
   virtual AgentCycleResult compute(const AgentView& view) const = 0;
+  // The vehicles of `swarm` other than `self` that compute() for self can
+  // depend on, given every vehicle of the state: `indices_out` is replaced by
+  // their indices into swarm.vehicles(), ascending. An agent's view holds
+  // exactly these (core/agent_views.hpp), so compute() on the view gives the
+  // result it gives on the whole state. The default is the paper's law's set
+  // (paper_law_reach, with the safety layer swarm.safety()): the formation
+  // neighbours, the vehicles within the avoidance distance and those within
+  // the safety layer's reach; a law that reads other vehicles must override it.
+  virtual void needed_vehicles(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
+                               std::vector<std::size_t>& indices_out) const;
 };
 
 // The paper's law: eq. (26) with the bending term, the safety layer, then
@@ -46,6 +56,9 @@ class PaperLaw final : public ControlLaw {
  public:
   explicit PaperLaw(const ControllerConfig& config) : config_(config) {}
   AgentCycleResult compute(const AgentView& view) const override;
+  // paper_law_reach: both of its sets (what the grid overload of agent_cycle looks at).
+  void needed_vehicles(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
+                       std::vector<std::size_t>& indices_out) const override;
 
  private:
   const ControllerConfig config_;
@@ -60,6 +73,10 @@ class FlockingLaw final : public ControlLaw {
  public:
   explicit FlockingLaw(const ControllerConfig& config) : config_(config) {}
   AgentCycleResult compute(const AgentView& view) const override;
+  // The vehicles within the interaction range r = range_ratio d (the lattice
+  // neighbours N_i) and within the safety layer's reach.
+  void needed_vehicles(VehicleId self, const SwarmNeighbourhood& swarm, const LocalFormation& formation,
+                       std::vector<std::size_t>& indices_out) const override;
 
  private:
   const ControllerConfig config_;

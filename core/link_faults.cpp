@@ -95,10 +95,14 @@ bool LinkFaultSpec::applies_to(VehicleId id) const {
   return vehicles.empty() || std::binary_search(vehicles.begin(), vehicles.end(), id);
 }
 
+bool LinkFaultSpec::applies_to_link(VehicleId receiver, VehicleId sender) const {
+  return applies_to(receiver) && (senders.empty() || std::binary_search(senders.begin(), senders.end(), sender));
+}
+
 LinkFaultSpec LinkFaultSpec::parse(const std::string& text) {
   LinkFaultSpec spec;
   const std::string_view all = trim(text);
-  bool in_vehicles = false;
+  std::vector<VehicleId>* in_ids = nullptr;  // the list bare ids after vehicles= or from= go to
   std::set<std::string_view> seen;  // each key once: "delay=1,delay=2" is a typo, not a choice
   std::size_t start = 0;
   while (start <= all.size() && !all.empty()) {
@@ -108,11 +112,11 @@ LinkFaultSpec LinkFaultSpec::parse(const std::string& text) {
     if (item.empty()) bad_item(item, "empty item (two commas in a row?)");
     const auto eq = item.find('=');
     if (eq == std::string_view::npos) {
-      if (!in_vehicles) bad_item(item, "expected key=value (keys: delay, jitter, drop, burst, seed, vehicles)");
-      parse_ids(item, item, spec.vehicles);
+      if (!in_ids) bad_item(item, "expected key=value (keys: delay, jitter, drop, burst, seed, vehicles, from)");
+      parse_ids(item, item, *in_ids);
       continue;
     }
-    in_vehicles = false;
+    in_ids = nullptr;
     const std::string_view key = trim(item.substr(0, eq));
     const std::string_view value = trim(item.substr(eq + 1));
     if (!seen.insert(key).second) bad_item(item, "'" + std::string(key) + "' given twice");
@@ -135,16 +139,18 @@ LinkFaultSpec LinkFaultSpec::parse(const std::string& text) {
       spec.burst_fraction = fraction;
     } else if (key == "seed") {
       spec.seed = parse_whole(item, value);
-    } else if (key == "vehicles") {
-      in_vehicles = true;
-      parse_ids(item, value, spec.vehicles);
+    } else if (key == "vehicles" || key == "from") {
+      in_ids = key == "vehicles" ? &spec.vehicles : &spec.senders;
+      parse_ids(item, value, *in_ids);
     } else {
-      bad_item(item, "unknown key '" + std::string(key) + "' (keys: delay, jitter, drop, burst, seed, vehicles)");
+      bad_item(item, "unknown key '" + std::string(key) + "' (keys: delay, jitter, drop, burst, seed, vehicles, from)");
     }
   }
   if (spec.delay_ms + spec.jitter_ms > kMaxDelayMs) bad_item(all, "delay + jitter must be at most 10000 ms");
-  std::sort(spec.vehicles.begin(), spec.vehicles.end());
-  spec.vehicles.erase(std::unique(spec.vehicles.begin(), spec.vehicles.end()), spec.vehicles.end());
+  for (std::vector<VehicleId>* ids : {&spec.vehicles, &spec.senders}) {
+    std::sort(ids->begin(), ids->end());
+    ids->erase(std::unique(ids->begin(), ids->end()), ids->end());
+  }
   return spec;
 }
 
@@ -157,6 +163,10 @@ std::string LinkFaultSpec::to_string() const {
   if (!vehicles.empty()) {
     s += ",vehicles=";
     for (std::size_t i = 0; i < vehicles.size(); ++i) s += (i ? "," : "") + std::to_string(vehicles[i]);
+  }
+  if (!senders.empty()) {
+    s += ",from=";
+    for (std::size_t i = 0; i < senders.size(); ++i) s += (i ? "," : "") + std::to_string(senders[i]);
   }
   return s;
 }
@@ -192,6 +202,97 @@ LinkFaultProcess::Fate LinkFaultProcess::send(double t_s) {
   Fate fate;
   fate.lost = drop_draw < spec_.drop || in_burst(t_s);
   fate.delay_ms = spec_.delay_ms + spec_.jitter_ms * jitter_draw;
+  return fate;
+}
+
+// ---- PerLinkFaults ----
+
+namespace {
+
+// Stream purposes of a per-link hash.
+constexpr std::uint64_t kDropDraw = 1, kJitterDraw = 3, kSojourn = 2;
+
+double unit_from(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+std::uint64_t link_hash(std::uint64_t seed, LinkDirection direction, VehicleId receiver, VehicleId sender) {
+  std::uint64_t h = splitmix64(seed);
+  h = splitmix64(h ^ static_cast<std::uint64_t>(direction));
+  h = splitmix64(h ^ receiver);
+  return splitmix64(h ^ sender);
+}
+
+// The draw of `purpose` number `counter` on a link: uniform in [0, 1).
+double link_draw(std::uint64_t link, std::uint64_t purpose, std::uint64_t counter) {
+  return unit_from(splitmix64(splitmix64(link ^ purpose) ^ counter));
+}
+
+}  // namespace
+
+PerLinkFaults::PerLinkFaults(const LinkFaultSpec& spec, LinkDirection direction, double period_s, std::uint64_t memory_ticks)
+    : spec_(spec),
+      direction_(direction),
+      period_s_(period_s),
+      memory_ticks_(memory_ticks),
+      enabled_(spec.enabled()),
+      bursts_(spec.burst_ms > 0.0 && spec.burst_fraction > 0.0) {}
+
+std::uint64_t PerLinkFaults::arrival_tick(double arrival) {
+  return static_cast<std::uint64_t>(std::floor(arrival + kBoundary));
+}
+
+PerLinkFaults::Burst& PerLinkFaults::link(VehicleId receiver, VehicleId sender, std::uint64_t tick) {
+  if (tick > latest_tick_) {
+    // Forget the links not asked about within the memory, every memory's worth
+    // of ticks: asked again, one is regenerated from time 0, the same.
+    if (tick / std::max<std::uint64_t>(memory_ticks_, 1) != latest_tick_ / std::max<std::uint64_t>(memory_ticks_, 1)) {
+      for (auto it = links_.begin(); it != links_.end();)
+        it = it->second.last_tick + memory_ticks_ < tick ? links_.erase(it) : std::next(it);
+    }
+    latest_tick_ = tick;
+  }
+  auto [it, inserted] = links_.try_emplace({receiver, sender});
+  Burst& burst = it->second;
+  if (inserted) {
+    burst.link_hash = link_hash(spec_.seed, direction_, receiver, sender);
+    if (bursts_) {
+      // Good periods of mean burst_ms (1 - f) / f give the fraction f in bursts.
+      const double good_mean_s = 1e-3 * spec_.burst_ms * (1.0 - spec_.burst_fraction) / spec_.burst_fraction;
+      burst.next_switch_s = -good_mean_s * std::log1p(-link_draw(burst.link_hash, kSojourn, burst.next_sojourn++));
+    }
+  }
+  burst.last_tick = std::max(burst.last_tick, tick);
+  return burst;
+}
+
+bool PerLinkFaults::in_burst(Burst& burst, double t_s, double forget_before_s) {
+  const double bad_mean_s = 1e-3 * spec_.burst_ms;
+  const double good_mean_s = bad_mean_s * (1.0 - spec_.burst_fraction) / spec_.burst_fraction;
+  while (burst.next_switch_s <= t_s) {
+    burst.switches.push_back(burst.next_switch_s);
+    burst.bad_after = !burst.bad_after;
+    const double mean = burst.bad_after ? bad_mean_s : good_mean_s;
+    burst.next_switch_s += -mean * std::log1p(-link_draw(burst.link_hash, kSojourn, burst.next_sojourn++));
+  }
+  while (!burst.switches.empty() && burst.switches.front() < forget_before_s) {
+    burst.switches.pop_front();
+    burst.bad_before = !burst.bad_before;
+  }
+  // The state at t_s: flipped once by every switch at or before it.
+  const auto flips = std::upper_bound(burst.switches.begin(), burst.switches.end(), t_s) - burst.switches.begin();
+  return burst.bad_before != (flips % 2 == 1);
+}
+
+PerLinkFaults::Fate PerLinkFaults::fate(VehicleId receiver, VehicleId sender, std::uint64_t tick) {
+  Fate fate;
+  fate.arrival = static_cast<double>(tick);
+  if (!faulted(receiver, sender)) return fate;
+  Burst& burst = link(receiver, sender, tick);
+  const double t_s = static_cast<double>(tick) * period_s_;
+  const std::uint64_t oldest = burst.last_tick > memory_ticks_ ? burst.last_tick - memory_ticks_ : 0;
+  fate.lost = link_draw(burst.link_hash, kDropDraw, tick) < spec_.drop ||
+              (bursts_ && in_burst(burst, t_s, static_cast<double>(oldest) * period_s_));
+  const double delay_ms = spec_.delay_ms + spec_.jitter_ms * link_draw(burst.link_hash, kJitterDraw, tick);
+  fate.arrival += 1e-3 * delay_ms / period_s_;
   return fate;
 }
 

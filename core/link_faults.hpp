@@ -56,14 +56,20 @@ struct LinkFaultSpec {
   double burst_fraction = 0.0;  // long-run fraction of time in bursts, [0, 1)
   std::uint64_t seed = 1;
   std::vector<VehicleId> vehicles;  // the links it applies to (sorted); empty: every vehicle
+  // Per-link network faults (PerLinkFaults): the senders j of the links
+  // j -> i it applies to (sorted), `vehicles` naming the receivers i; empty: every sender.
+  std::vector<VehicleId> senders;
 
   bool enabled() const {
     return delay_ms > 0.0 || jitter_ms > 0.0 || drop > 0.0 || (burst_ms > 0.0 && burst_fraction > 0.0);
   }
   bool applies_to(VehicleId id) const;
-  // "delay=50,jitter=10,drop=0.2,burst=200@0.05,seed=7,vehicles=2,3" (ms, ms,
-  // probability, mean burst ms @ fraction of time, seed, ids or ranges like
-  // 2-4; ids after vehicles= run to the next key). Empty text: no faults.
+  // The link sender -> receiver: receiver in `vehicles` and sender in `senders`.
+  bool applies_to_link(VehicleId receiver, VehicleId sender) const;
+  // "delay=50,jitter=10,drop=0.2,burst=200@0.05,seed=7,vehicles=2,3,from=4-6"
+  // (ms, ms, probability, mean burst ms @ fraction of time, seed, ids or
+  // ranges like 2-4; ids after vehicles= or from= run to the next key).
+  // Empty text: no faults.
   // Throws std::invalid_argument naming the bad item.
   static LinkFaultSpec parse(const std::string& text);
   std::string to_string() const;
@@ -90,6 +96,57 @@ class LinkFaultProcess {
   std::mt19937_64 burst_rng_;  // the Gilbert-Elliott sojourn times
   bool bad_ = false;
   double next_switch_s_ = 0.0;
+};
+
+// Network faults per link j -> i (vehicle j's state as vehicle i's agent
+// receives it; core/agent_views.hpp). Every sample's fate is a pure function
+// of (seed, direction, receiver, sender, tick): its drop and jitter numbers
+// come from splitmix64 of those (a counter-based generator), and each link's
+// Gilbert-Elliott burst process is generated lazily from time 0 by its
+// sojourn times, the n-th from splitmix64 of (seed, direction, receiver,
+// sender, n). So a link's samples have the same fates whichever ticks and
+// links are asked about, and in whatever order, as long as, per link, no tick
+// is asked about after one more than `memory_ticks` later (the burst
+// switches before that are forgotten).
+class PerLinkFaults {
+ public:
+  PerLinkFaults(const LinkFaultSpec& spec, LinkDirection direction, double period_s, std::uint64_t memory_ticks);
+  bool enabled() const { return enabled_; }
+  bool faulted(VehicleId receiver, VehicleId sender) const {
+    return enabled_ && spec_.applies_to_link(receiver, sender);
+  }
+  struct Fate {
+    bool lost = false;
+    double arrival = 0.0;  // ticks: the send tick + delay / T
+  };
+  // The sample of `tick` on receiver <- sender (a faulted link).
+  Fate fate(VehicleId receiver, VehicleId sender, std::uint64_t tick);
+  // The tick it is acted on (the first tick boundary at or after its arrival,
+  // a boundary itself counting as just after: see above).
+  static std::uint64_t arrival_tick(double arrival);
+  std::size_t links_held() const { return links_.size(); }
+
+ private:
+  struct Burst {
+    std::uint64_t link_hash = 0;
+    std::deque<double> switches;  // s; the state flips at each
+    bool bad_before = false;      // the state before switches.front()
+    bool bad_after = false;       // the state after switches.back()
+    double next_switch_s = 0.0;
+    std::uint64_t next_sojourn = 0;
+    std::uint64_t last_tick = 0;
+  };
+  Burst& link(VehicleId receiver, VehicleId sender, std::uint64_t tick);
+  bool in_burst(Burst& burst, double t_s, double forget_before_s);
+
+  LinkFaultSpec spec_;
+  LinkDirection direction_;
+  double period_s_;
+  std::uint64_t memory_ticks_;
+  bool enabled_;
+  bool bursts_;
+  std::map<std::pair<VehicleId, VehicleId>, Burst> links_;
+  std::uint64_t latest_tick_ = 0;
 };
 
 // What an agent holds at a tick.
@@ -161,6 +218,7 @@ struct LinkFaultCounters {
   std::uint64_t commands_sent = 0;
   std::uint64_t commands_applied = 0;
   std::uint64_t answers_not_commanding = 0;  // kNone / kTimedOut ticks
+  std::uint64_t neighbours_stale = 0;        // per-link views: needed neighbours left out (core/agent_views.hpp)
 };
 
 // Both directions for every vehicle of a run.
