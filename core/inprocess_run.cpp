@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/agent_views.hpp"
 #include "core/mission_keeper.hpp"
 
 namespace swarm {
@@ -20,10 +21,12 @@ class InProcessRun {
         world_(initial_world(sc, keeper_.mission())),
         snapshot_(world_.vehicles.size()),
         faulted_(opt.state_faults || opt.command_faults),
-        faults_(opt.state_faults.value_or(LinkFaultSpec{}), opt.command_faults.value_or(LinkFaultSpec{}), ids_,
-                sc.world.tick_period()),
+        // The network (neighbours' states) acts in the views; this, the actuation path, on the commands.
+        faults_(LinkFaultSpec{}, opt.command_faults.value_or(LinkFaultSpec{}), ids_, sc.world.tick_period()),
         scenario_law_(opt.law ? nullptr : make_law(sc.controller)),
-        law_(opt.law ? *opt.law : *scenario_law_) {
+        law_(opt.law ? *opt.law : *scenario_law_),
+        views_(law_, sc.controller, opt.state_faults.value_or(LinkFaultSpec{}), sc.world.tick_period(),
+               sc.agent.input_timeout_s) {
     rebuild_local();
     static_cast<RunStatistics&>(result_) = RunStatistics(sc.run.settle_tolerance, sc.run.settle_hold_s);
   }
@@ -42,8 +45,7 @@ class InProcessRun {
       result_.ticks = tick;
       RunSample sample;
       const bool record = opt_.record_every_ticks > 0 && tick % static_cast<std::uint64_t>(opt_.record_every_ticks) == 0;
-      if (faulted_) command_through_faults(tick, record ? &sample : nullptr);
-      else command_directly(record ? &sample : nullptr);
+      act(tick, record ? &sample : nullptr);
       if (record) {
         sample.time = world_.time;
         sample.vehicles = snapshot_;
@@ -55,6 +57,8 @@ class InProcessRun {
       result_.events.insert(result_.events.end(), events.begin(), events.end());
     }
     result_.link_faults = faults_.counters();
+    result_.link_faults.states_lost = views_.states_lost();
+    result_.link_faults.neighbours_stale = views_.neighbours_stale();
     result_.final_mission = keeper_.mission();
     for (const auto& v : world_.vehicles) result_.final_vehicles.push_back({v.id, v.state, v.mode});
     return std::move(result_);
@@ -86,41 +90,33 @@ class InProcessRun {
     return metrics;
   }
 
-  // Every agent acts on this tick's states; its command applies at once.
-  void command_directly(RunSample* sample) {
+  // What sim_world and the agents do in lockstep: each agent acts on its
+  // view of this tick (own state onboard, the neighbours it needs as its
+  // links delivered them). Without faults its command applies at once; with
+  // them, when its command link delivers it.
+  void act(std::uint64_t tick, RunSample* sample) {
     const Mission& mission = keeper_.mission();
-    const SwarmNeighbourhood neighbourhood(snapshot_, sc_.controller);  // one grid for every agent of this state
+    views_.add_tick(tick, snapshot_);
     for (VehicleId id : ids_) {
-      const AgentCycleResult r = law_.compute({id, snapshot_, local_[id], mission.goal, mission.obstacles, &neighbourhood});
-      apply_command(world_, id, r.command);
-      if (sample) sample->commands[id] = r.command;
-    }
-  }
-
-  // What sim_world and the agents do in lockstep with simulated-time faults:
-  // each agent acts on the states its view holds, its command applies when
-  // its link delivers it.
-  void command_through_faults(std::uint64_t tick, RunSample* sample) {
-    const Mission& mission = keeper_.mission();
-    history_.add(tick, snapshot_);
-    std::uint64_t oldest_view = tick;
-    for (VehicleId id : ids_) {
-      const StateView view = faults_.publish_state(id, tick);
-      // A view only moves forward; without one yet, any tick in flight may come.
-      oldest_view = view.has_state ? std::min(oldest_view, view.tick) : 0;
-      const auto* held = faulted_view_states(view, tick, sc_.world.tick_period(), sc_.agent.input_timeout_s, history_);
-      if (!held) {
+      const LocalFormation& formation = local_[id];
+      views_.view_for(id, formation, view_);
+      view_vehicles(view_, view_states_);
+      const AgentCycleResult r = law_.compute({id, view_states_, formation, mission.goal, mission.obstacles});
+      if (!faulted_) {
+        apply_command(world_, id, r.command);
+        if (sample) sample->commands[id] = r.command;
+        continue;
+      }
+      if (!r.self_found) {
         faults_.not_commanding(id);
         continue;
       }
-      const AgentCycleResult r = law_.compute({id, *held, local_[id], mission.goal, mission.obstacles});
-      if (!r.self_found) continue;
-      faults_.send_command(id, tick, view.fresh ? view.phase : 0.0, r.command);
+      faults_.send_command(id, tick, 0.0, r.command);  // own state is onboard: computed at the tick
       if (sample) sample->commands[id] = r.command;
     }
+    if (!faulted_) return;
     for (VehicleId id : ids_)
       if (const auto c = faults_.command_due(id, tick)) apply_command(world_, id, *c);
-    history_.forget_before(oldest_view);
   }
 
   const Scenario& sc_;
@@ -132,9 +128,11 @@ class InProcessRun {
   std::vector<VehicleSnapshot> snapshot_;
   const bool faulted_;
   SimulatedTimeFaults faults_;
-  StateHistory<std::vector<VehicleSnapshot>> history_;
   const std::unique_ptr<const ControlLaw> scenario_law_;  // when opt.law is null: the scenario's controller.law
   const ControlLaw& law_;
+  ViewBuilder views_;
+  VehicleView view_;                         // scratch, one agent's
+  std::vector<VehicleSnapshot> view_states_;  // scratch: view_vehicles(view_)
   RunResult result_;
 };
 

@@ -23,8 +23,11 @@ struct InProcessOptions {
   bool stop_when_settled = false;  // end once settled, after the scenario's last timeline event
   int record_every_ticks = 1;      // keep every n-th tick's sample (0: none)
   // Latency and loss in simulated time (core/link_faults.hpp), as sim_world's
-  // --state-faults / --command-faults apply them in lockstep. Either given
-  // (even fault-free) routes states and commands through the model.
+  // --state-faults / --command-faults apply them in lockstep. state_faults is
+  // the network: it acts per link j -> i on the neighbours in each agent's
+  // view (core/agent_views.hpp), never on its own state. command_faults is
+  // the actuation path, agent -> vehicle, per vehicle. Either given (even
+  // fault-free) routes the commands through the model.
   std::optional<LinkFaultSpec> state_faults;
   std::optional<LinkFaultSpec> command_faults;
   // Called at every tick with that tick's time and metrics (before the

@@ -286,17 +286,20 @@ TEST(InProcessFaults, SeedsReproduceAndDiffer) {
   const auto c = fly(sc, "delay=20,jitter=10,drop=0.2,seed=2", "delay=20,drop=0.2,seed=1", 20);
   EXPECT_TRUE(same_trajectory(a, b));
   EXPECT_FALSE(same_trajectory(a, c));
-  EXPECT_NEAR(static_cast<double>(a.link_faults.states_lost) / (3.0 * 2001), 0.2, 0.03);
+  // Per link j -> i: every vehicle needs its two formation neighbours, 6 links.
+  EXPECT_NEAR(static_cast<double>(a.link_faults.states_lost) / (6.0 * 2001), 0.2, 0.03);
 }
 
-TEST(InProcessFaults, A200msStateDelayChangesTheLaw) {
+TEST(InProcessFaults, A200msNetworkDelayChangesTheLawButNotTheOwnLoop) {
   const Scenario sc = load_scenario(std::string(SWARM_SOURCE_DIR) + "/deploy/scenarios/paper_delta.yaml");
   const auto plain = fly(sc, std::nullopt, std::nullopt, 20);
   const auto delayed = fly(sc, "delay=200", std::nullopt, 20);
   EXPECT_FALSE(same_trajectory(plain, delayed));
-  // Nothing for the first 20 ticks: the vehicles wait on the ground.
-  EXPECT_EQ(delayed.samples[19].commands.size(), 0u);
-  EXPECT_EQ(delayed.samples[20].commands.size(), 3u);
+  // Own state is onboard: every agent commands from tick 0. Its two
+  // neighbours' states arrive from tick 20 on: left out for ticks 0-19.
+  EXPECT_EQ(delayed.samples[0].commands.size(), 3u);
+  EXPECT_EQ(delayed.link_faults.neighbours_stale, 3u * 2u * 20u);
+  EXPECT_EQ(delayed.link_faults.answers_not_commanding, 0u);
 }
 
 TEST(InProcessFaults, ALostCommandLinkEndsInFailsafeOthersFlyOn) {
@@ -311,14 +314,20 @@ TEST(InProcessFaults, ALostCommandLinkEndsInFailsafeOthersFlyOn) {
   EXPECT_EQ(r.link_faults.commands_lost, 1001u);
 }
 
-TEST(InProcessFaults, StatesOlderThanTheInputTimeoutStopTheAgent) {
+TEST(InProcessFaults, ANetworkOutageLeavesNeighboursOutButAgentsKeepFlying) {
   const Scenario sc = load_scenario(std::string(SWARM_SOURCE_DIR) + "/deploy/scenarios/paper_delta.yaml");
-  // A 2 s outage of every state, 90 % of the time: agents time out (0.5 s),
-  // stop commanding, and the simulator's command timeout (0.5 s) flies failsafe.
+  // 2 s outages of every link, 90 % of the time: neighbours' states older than
+  // the input timeout (0.5 s) are left out, but each agent has its own state
+  // onboard and keeps commanding: no failsafe (it was the outcome while own
+  // state came over the same link).
   const auto r = fly(sc, "burst=2000@0.9,seed=3", std::nullopt, 60);
-  EXPECT_GT(r.link_faults.answers_not_commanding, 1000u);
+  EXPECT_GT(r.link_faults.neighbours_stale, 1000u);
+  EXPECT_EQ(r.link_faults.answers_not_commanding, 0u);
+  for (const auto& e : r.events) EXPECT_NE(e.kind, WorldEventKind::kFailsafeEnter) << "t=" << e.time;
+  // A lost command link still stops its vehicle: the actuation path.
+  const auto c = fly(sc, std::nullopt, "burst=2000@0.9,seed=3", 60);
   bool failsafe = false;
-  for (const auto& e : r.events) failsafe |= e.kind == WorldEventKind::kFailsafeEnter;
+  for (const auto& e : c.events) failsafe |= e.kind == WorldEventKind::kFailsafeEnter;
   EXPECT_TRUE(failsafe);
 }
 
