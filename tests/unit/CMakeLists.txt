@@ -45,6 +45,7 @@ swarm_unit_test(test_mission_keeper SOURCES test_mission_keeper.cpp DEPS swarm::
 swarm_unit_test(test_sim_world_parts SOURCES test_sim_world_parts.cpp DEPS swarm::sim_world_parts nlohmann_json::nlohmann_json)
 swarm_unit_test(test_spatial_grid SOURCES test_spatial_grid.cpp DEPS swarm::spatial_grid)
 swarm_unit_test(test_neighbour_search SOURCES test_neighbour_search.cpp DEPS swarm::agent_cycle swarm::formation swarm::world)
+swarm_unit_test(test_agent_views SOURCES test_agent_views.cpp DEPS swarm::agent_cycle swarm::formation swarm::inprocess_run swarm::scenario)
 swarm_unit_test(test_swarm_scale SOURCES test_swarm_scale.cpp DEPS swarm::inprocess_run swarm::scenario LABEL closedloop)
 
 # deploy/sanitizers/triage.py decides which ThreadSanitizer reports fail a
