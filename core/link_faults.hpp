@@ -35,6 +35,13 @@
 // splitmix64 from (seed, direction, vehicle id); each sample draws the same
 // two numbers (drop, jitter) whatever the outcome, so a run is a pure
 // function of the specs and seeds, independent of process or thread timing.
+//
+// Two paths. The network, neighbour j's state to agent i, is faulted per
+// link j -> i (PerLinkFaults, used by core/agent_views.hpp's ViewBuilder): a
+// vehicle's own state is onboard and never crosses it. The actuation path,
+// agent i's command to its vehicle, is CommandLink per vehicle. StateLink
+// faults one whole swarm state per receiving vehicle, own state included: the
+// model before per-agent views, kept while sim_world still uses it.
 #include <cstdint>
 #include <deque>
 #include <map>
