@@ -26,8 +26,9 @@ swarm_core_library(mission SOURCES mission.cpp DEPS formation world)
 swarm_core_library(scenario SOURCES scenario.cpp scenario_summary.cpp DEPS mission formation world yaml-cpp)
 swarm_core_library(flocking SOURCES flocking.cpp DEPS potential_field)
 # The law seam (control_law.hpp): the paper's law (agent_cycle) and flocking;
-# agent_views: what each agent acts on, own state and the neighbours it needs.
-swarm_core_library(agent_cycle SOURCES agent_cycle.cpp control_law.cpp agent_views.cpp
+# agent_views: what each agent acts on, own state and the neighbours it needs;
+# neighbour_faults: the same per-link faults in wall time, applied by a realtime agent.
+swarm_core_library(agent_cycle SOURCES agent_cycle.cpp control_law.cpp agent_views.cpp neighbour_faults.cpp
   DEPS formation_controller flocking spatial_grid link_faults)
 swarm_core_library(link_faults SOURCES link_faults.cpp DEPS formation quadrotor_dynamics)
 # mission_keeper: the mission a run flies and its changes per tick (sim_world, the in-process runner).

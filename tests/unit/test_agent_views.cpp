@@ -13,6 +13,7 @@
 #include "core/agent_views.hpp"
 #include "core/formation_shapes.hpp"
 #include "core/inprocess_run.hpp"
+#include "core/neighbour_faults.hpp"
 #include "core/scenario.hpp"
 
 namespace swarm {
@@ -306,6 +307,74 @@ TEST(AgentViews, AViewStaysBoundedAsTheSwarmGrows) {
   // The leader is bound to every member (every vehicle feels the goal, eq. 21): its view is the swarm.
   EXPECT_EQ(leader400, 399u);
   EXPECT_EQ(leader100, 99u);
+}
+
+NeighbourEntry sent(VehicleId id, std::uint64_t tick) { return {at(id, 0.01 * static_cast<double>(tick), 0), tick}; }
+
+TEST(NeighbourFaults, ARealtimeAgentDelaysOnlyTheFaultedLinksEntries) {
+  // 50 ms on 2 -> 1; views of tick k arrive at k T + 3 ms of wall time.
+  NeighbourFaults faults(LinkFaultSpec::parse("delay=50,vehicles=1,from=2"), 1, kPeriod, kInputTimeout);
+  std::vector<NeighbourEntry> acted;
+  for (std::uint64_t k = 0; k < 40; ++k) {
+    const double now = 0.01 * static_cast<double>(k) + 0.003;
+    faults.receive(now, k, {sent(2, k), sent(3, k)});
+    const std::uint32_t stale = faults.act_on(now, acted);
+    const auto of = [&](VehicleId id) -> const NeighbourEntry* {
+      for (const auto& e : acted)
+        if (e.vehicle.id == id) return &e;
+      return nullptr;
+    };
+    ASSERT_NE(of(3), nullptr);
+    EXPECT_EQ(of(3)->state_tick, k);
+    if (k < 5) {
+      EXPECT_EQ(of(2), nullptr) << k;
+      EXPECT_EQ(stale, 1u);
+    } else {
+      ASSERT_NE(of(2), nullptr) << k;
+      EXPECT_EQ(of(2)->state_tick, k - 5) << "received 50 ms ago";
+      EXPECT_EQ(stale, 0u);
+    }
+    // Halfway to the next view: nothing new from 2 has become usable (its next is due at the next view).
+    faults.act_on(now + 0.005, acted);
+    if (k >= 5) {
+      EXPECT_EQ(of(2)->state_tick, k - 5);
+    }
+  }
+}
+
+TEST(NeighbourFaults, LosesTheSamplesALockstepRunLosesAndTimesOut) {
+  const LinkFaultSpec spec = LinkFaultSpec::parse("drop=0.3,seed=4");
+  ControllerConfig config;
+  const PaperLaw law(config);
+  ViewBuilder lockstep(law, config, spec, kPeriod, kInputTimeout);
+  NeighbourFaults realtime(spec, 1, kPeriod, kInputTimeout);
+  const LocalFormation local = local_formation(chain({{1, 2}}, {1, 2}, 2.0), 1);
+  VehicleView view;
+  std::vector<NeighbourEntry> acted;
+  std::size_t fresh = 0;
+  const std::uint64_t n = 3000;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    lockstep.add_tick(k, {at(1, 0, 0), at(2, 2, 0)});
+    lockstep.view_for(1, local, view);
+    realtime.receive(0.01 * static_cast<double>(k), k, {{at(2, 2, 0), k}});
+    realtime.act_on(0.01 * static_cast<double>(k), acted);
+    ASSERT_EQ(acted.size(), view.neighbours.size());
+    if (!acted.empty()) {
+      EXPECT_EQ(acted[0].state_tick, view.neighbours[0].state_tick) << "tick " << k;
+      fresh += acted[0].state_tick == k;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(fresh) / n, 0.7, 0.03);
+  // 600 ms on the link: every entry is 60 ticks old when usable, beyond the
+  // 0.5 s input timeout: never acted on, always counted.
+  NeighbourFaults slow(LinkFaultSpec::parse("delay=600"), 1, kPeriod, kInputTimeout);
+  std::uint32_t stale = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    slow.receive(0.01 * static_cast<double>(k), k, {{at(2, 2, 0), k}});
+    stale += slow.act_on(0.01 * static_cast<double>(k), acted);
+    EXPECT_TRUE(acted.empty()) << "tick " << k;
+  }
+  EXPECT_EQ(stale, 200u);
 }
 
 }  // namespace
