@@ -8,16 +8,14 @@
 namespace swarm {
 namespace {
 
-// The ticks of an input timeout: a state of tick t is acted on at tick k while
-// (k - t) T <= timeout (with the world's slack, as classify_agent_input).
-std::uint64_t timeout_ticks(double period_s, double input_timeout_s) {
-  if (!(period_s > 0.0) || !(input_timeout_s >= 0.0)) return 0;
-  return static_cast<std::uint64_t>(std::floor((input_timeout_s + kTimeEpsilon_s) / period_s)) + 1;
-}
-
 bool by_id(const VehicleSnapshot& a, const VehicleSnapshot& b) { return a.id < b.id; }
 
 }  // namespace
+
+std::uint64_t input_timeout_ticks(double period_s, double input_timeout_s) {
+  if (!(period_s > 0.0) || !(input_timeout_s >= 0.0)) return 0;
+  return static_cast<std::uint64_t>(std::floor((input_timeout_s + kTimeEpsilon_s) / period_s)) + 1;
+}
 
 void view_vehicles(const VehicleView& view, std::vector<VehicleSnapshot>& out) {
   out.clear();
@@ -39,7 +37,7 @@ ViewBuilder::ViewBuilder(const ControlLaw& law, const ControllerConfig& config, 
       config_(config),
       period_s_(period_s),
       input_timeout_s_(input_timeout_s),
-      network_(network, LinkDirection::kState, period_s, timeout_ticks(period_s, input_timeout_s)) {}
+      network_(network, LinkDirection::kState, period_s, input_timeout_ticks(period_s, input_timeout_s)) {}
 
 bool ViewBuilder::within_timeout(std::uint64_t state_tick, std::uint64_t k) const {
   return static_cast<double>(k - state_tick) * period_s_ <= input_timeout_s_ + kTimeEpsilon_s;

@@ -35,6 +35,11 @@ struct VehicleView {
   std::uint32_t neighbours_stale = 0;      // needed, but nothing within the input timeout: left out
 };
 
+// How many ticks back a state can still be acted on, + 1: a state of tick t
+// is acted on at tick k while (k - t) T <= input timeout (the world's slack
+// included, as classify_agent_input). 0 for a non-positive period.
+std::uint64_t input_timeout_ticks(double period_s, double input_timeout_s);
+
 // The law's `vehicles` input from a view: own state and neighbours, ascending id.
 void view_vehicles(const VehicleView& view, std::vector<VehicleSnapshot>& out);
 

@@ -1,22 +1,13 @@
 #include "core/neighbour_faults.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 #include "core/constants.hpp"
 
 namespace swarm {
-namespace {
-
-std::uint64_t memory_ticks(double period_s, double input_timeout_s) {
-  if (!(period_s > 0.0) || !(input_timeout_s >= 0.0)) return 1;
-  return static_cast<std::uint64_t>(std::floor((input_timeout_s + kTimeEpsilon_s) / period_s)) + 1;
-}
-
-}  // namespace
 
 NeighbourFaults::NeighbourFaults(const LinkFaultSpec& network, VehicleId receiver, double period_s, double input_timeout_s)
-    : links_(network, LinkDirection::kState, period_s, memory_ticks(period_s, input_timeout_s)),
+    : links_(network, LinkDirection::kState, period_s, std::max<std::uint64_t>(1, input_timeout_ticks(period_s, input_timeout_s))),
       receiver_(receiver),
       period_s_(period_s),
       input_timeout_s_(input_timeout_s) {}
