@@ -73,6 +73,7 @@ std::string stats_json(const SimRunStats& s) {
     o["simulated_faults"] = {{"state_faults", s.simulated_faults->state_faults},
                              {"command_faults", s.simulated_faults->command_faults},
                              {"states_lost", c.states_lost},
+                             {"neighbours_stale", c.neighbours_stale},
                              {"commands_sent", c.commands_sent},
                              {"commands_lost", c.commands_lost},
                              {"commands_applied", c.commands_applied},

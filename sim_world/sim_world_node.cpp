@@ -422,9 +422,13 @@ void SimWorldNode::report_end(double wall) {
   if (!options_.stats_path.empty())
     s.provenance = provenance_json_in(std::filesystem::path(options_.stats_path).parent_path().string());
   s.count_pacing(pacer_);
-  if (faults_)
+  if (faults_) {
+    LinkFaultCounters counters = faults_->counters();  // the command links (actuation path)
+    counters.states_lost = views_->states_lost();       // the view builder's per-link network faults
+    counters.neighbours_stale = views_->neighbours_stale();
     s.simulated_faults = SimRunStats::SimulatedFaults{options_.state_faults.to_string(),
-                                                      options_.command_faults.to_string(), faults_->counters()};
+                                                      options_.command_faults.to_string(), counters};
+  }
   spdlog::info("end at t={:.2f} s after {:.2f} s wall ({:.2f}x real time, slowest 1 s window {:.2f}x); {} states, {} "
                "retransmits, {} late ticks ({:.2f} s slipped), {} collisions; sense-to-actuate latency p50 {:.3f} ms "
                "p99 {:.3f} ms",

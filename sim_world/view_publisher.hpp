@@ -32,6 +32,10 @@ class ViewPublisher {
   std::vector<VehicleId> without_reader() const;
   // The last views' neighbour entries, summed (the figure behind bytes per agent per tick).
   std::uint64_t neighbour_entries() const { return neighbour_entries_; }
+  // Network faults over the run: needed neighbours whose sample of the view's
+  // tick was lost on their link, and needed neighbours left out as stale.
+  std::uint64_t states_lost() const { return builder_.states_lost(); }
+  std::uint64_t neighbours_stale() const { return builder_.neighbours_stale(); }
 
  private:
   struct Channel {

@@ -91,9 +91,10 @@ TEST(SimulatedFaults, SameSeedsSameStatesOtherSeedDiffers) {
   other[1] = "delay=30,jitter=20,drop=0.2,seed=99";
   const auto c = fly("simfaults_seed_c", 207, other, 20);
   EXPECT_GT(differing_rows(a.run_dir, c.run_dir), 1000u);
-  // The faults were on: about 20 % of the states and 10 % + bursts of the commands lost.
+  // The faults were on: about 20 % of the neighbour states (per link j -> i:
+  // 3 vehicles x 2 neighbours x 2001 ticks) and 10 % + bursts of the commands lost.
   const auto& f = a.stats["simulated_faults"];
-  EXPECT_NEAR(f["states_lost"].get<double>() / (3 * 2001), 0.2, 0.03) << f.dump();
+  EXPECT_NEAR(f["states_lost"].get<double>() / (6 * 2001), 0.2, 0.03) << f.dump();
   EXPECT_GT(f["commands_lost"].get<double>() / f["commands_sent"].get<double>(), 0.1) << f.dump();
   EXPECT_LT(f["commands_lost"].get<double>() / f["commands_sent"].get<double>(), 0.25) << f.dump();
   EXPECT_EQ(a.stats["simulated_faults"].dump(), b.stats["simulated_faults"].dump());
@@ -108,8 +109,10 @@ TEST(SimulatedFaults, FaultFreeSpecIsTheFaultFreeRunAnd200msDelayActsOnTheLaw) {
   const auto delayed = fly("simfaults_200ms", 210, {"--state-faults", "delay=200,seed=1"}, 20);
   EXPECT_GT(differing_rows(plain.run_dir, delayed.run_dir), 3000u);
   EXPECT_EQ(delayed.stats["simulated_faults"]["states_lost"].get<int>(), 0);
-  // The first 20 ticks (200 ms) nothing reaches the agents: they answer without commanding.
-  EXPECT_EQ(delayed.stats["simulated_faults"]["answers_not_commanding"].get<int>(), 3 * 20);
+  // Own state is onboard: the agents command from the first tick, on their
+  // own state alone until their neighbours' first states arrive 20 ticks later.
+  EXPECT_EQ(delayed.stats["simulated_faults"]["answers_not_commanding"].get<int>(), 0);
+  EXPECT_EQ(delayed.stats["simulated_faults"]["neighbours_stale"].get<int>(), 3 * 2 * 20);
 }
 
 // The processes reproduce the in-process runner with the same model.
@@ -199,7 +202,7 @@ TEST(SimulatedFaults, LauncherAppliesTheSpecsInSimulatedTime) {
   const auto stats = read_json(dir + "/run/sim_stats.json");
   const auto& f = stats["simulated_faults"];
   EXPECT_EQ(f["state_faults"].get<std::string>(), "delay=50,jitter=0,drop=0.2,seed=1") << f.dump();
-  EXPECT_GT(f["states_lost"].get<int>(), 3 * 501 / 10) << f.dump();
+  EXPECT_GT(f["states_lost"].get<int>(), 6 * 501 / 10) << f.dump();  // 20 % of 3 x 2 links x 501 ticks
   // Only vehicle 3's commands are dropped: about 250 of its 500 answers.
   EXPECT_GT(f["commands_lost"].get<int>(), 180) << f.dump();
   EXPECT_LT(f["commands_lost"].get<int>(), 320) << f.dump();
