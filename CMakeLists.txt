@@ -21,6 +21,16 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)  # run summaries and statistics (JSON files)
 
+# Floating point as the source writes it: no contraction of a*b + c into one
+# fused multiply-add. GCC contracts by default (-ffp-contract=fast, also for
+# C++ in ISO mode) wherever the instruction set has an FMA: with -march=haswell
+# or later, -march=native, on aarch64. The default x86-64 target has none, so
+# this changes no instruction of this build; it keeps a lockstep run's states
+# the same bits on any -march and on aarch64 hosts (docs/deployment.md,
+# "Identical across hosts"). After CMAKE_CXX_FLAGS on the command line: a
+# user's -march there cannot bring contraction back.
+add_compile_options(-ffp-contract=off)
+
 # Warnings for our own targets only (generated code is compiled without -Werror).
 add_library(swarm_warnings INTERFACE)
 target_compile_options(swarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
