@@ -59,9 +59,18 @@ if(NOT SWARM_CONTRACT_VERSION MATCHES "^[0-9]+$")
   message(FATAL_ERROR "idl/swarm.idl: no 'const unsigned long kContractVersion = N;' line")
 endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/swarm.idl)
+# The flags every C++ object of the project gets (CMAKE_CXX_FLAGS, the build
+# type's, the top-level add_compile_options) and the compiler: what a
+# lockstep run's bits depend on beyond the source (docs/deployment.md).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+get_directory_property(project_compile_options DIRECTORY ${PROJECT_SOURCE_DIR} COMPILE_OPTIONS)
+string(REPLACE ";" " " project_compile_options "${project_compile_options}")
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} ${project_compile_options}" SWARM_COMPILE_FLAGS)
+string(REGEX REPLACE " +" " " SWARM_COMPILE_FLAGS "${SWARM_COMPILE_FLAGS}")
+string(REPLACE "\"" "'" SWARM_COMPILE_FLAGS "${SWARM_COMPILE_FLAGS}")
 add_library(swarm_provenance STATIC provenance.cpp)
 add_library(swarm::provenance ALIAS swarm_provenance)
 target_include_directories(swarm_provenance PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(swarm_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE swarm::warnings)
+target_link_libraries(swarm_provenance PUBLIC nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen ${CMAKE_DL_LIBS} swarm::warnings)
 set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
-  "SWARM_GIT_COMMIT=\"${SWARM_GIT_COMMIT}\";SWARM_GIT_DIRTY=${SWARM_GIT_DIRTY};SWARM_CONTRACT_VERSION=${SWARM_CONTRACT_VERSION};SWARM_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+  "SWARM_GIT_COMMIT=\"${SWARM_GIT_COMMIT}\";SWARM_GIT_DIRTY=${SWARM_GIT_DIRTY};SWARM_CONTRACT_VERSION=${SWARM_CONTRACT_VERSION};SWARM_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";SWARM_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";SWARM_COMPILE_FLAGS=\"${SWARM_COMPILE_FLAGS}\";SWARM_FASTDDS_VERSION=\"${fastrtps_VERSION}\"")
