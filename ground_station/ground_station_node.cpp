@@ -222,6 +222,7 @@ void GroundStationNode::handle_states(Recording& run) {
     note_pace(run, s);
     const auto vehicles = dds::snapshots_from_msg(s);
     run.recorder.record_states(s.sim_time(), vehicles);
+    summary.states_digest.add(s.sim_time(), vehicles);
     std::map<VehicleId, Eigen::Vector3d> positions;
     for (const auto& v : vehicles) positions[v.id] = v.state.position;
     const Mission& mission = run.mission;

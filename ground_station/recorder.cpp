@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
@@ -73,6 +74,37 @@ void CsvFile::flush() {
     }
     done += static_cast<std::size_t>(n);
   }
+}
+
+void StatesDigest::add_bytes(const void* data, std::size_t size) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i) {
+    hash_ ^= bytes[i];
+    hash_ *= 1099511628211ull;  // the FNV-1a 64-bit prime
+  }
+}
+
+void StatesDigest::add(double t, const std::vector<VehicleSnapshot>& vehicles) {
+  const auto add_double = [this](double v) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    add_bytes(&bits, sizeof bits);
+  };
+  add_double(t);
+  for (const auto& v : vehicles) {
+    const std::uint32_t id = v.id;
+    add_bytes(&id, sizeof id);
+    for (const auto* x : {&v.state.position, &v.state.velocity, &v.state.euler})
+      for (int k = 0; k < 3; ++k) add_double((*x)[k]);
+    const auto mode = static_cast<std::uint8_t>(v.mode);
+    add_bytes(&mode, sizeof mode);
+  }
+}
+
+std::string StatesDigest::hex() const {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash_));
+  return text;
 }
 
 RunRecorder::RunRecorder(const std::string& directory, const std::vector<VehicleId>& vehicles,
@@ -208,6 +240,7 @@ std::string summary_json(const RunSummary& s, const std::string& directory) {
   o["state_ticks_missed"] = s.state_ticks_missed;
   o["late_start_ticks"] = s.late_start_ticks;
   o["complete"] = s.complete;
+  o["states_digest"] = s.states_digest.hex();
   o["status_samples"] = s.status_samples;
   // RunStatistics' meaning (core/formation_metrics.hpp): settled at the end,
   // the latest and the first time the detector said settled.

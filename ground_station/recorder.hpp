@@ -23,6 +23,21 @@
 
 namespace swarm {
 
+// The states as received, to the last bit: FNV-1a (64 bit) over each state's
+// time and, per vehicle in the sample's order, its id, the IEEE-754 bits of
+// x, y, z, vx, vy, vz, phi, theta, psi and its mode. states.csv keeps 9
+// significant digits, so runs that differ in the last bits write the same
+// file; equal digests mean the same states (summary.json "states_digest").
+class StatesDigest {
+ public:
+  void add(double t, const std::vector<VehicleSnapshot>& vehicles);
+  std::string hex() const;  // 16 hex digits
+
+ private:
+  void add_bytes(const void* data, std::size_t size);
+  std::uint64_t hash_ = 14695981039346656037ull;  // the FNV-1a offset basis
+};
+
 // The run's statistics (RunStatistics: settle times, first and latest settle,
 // settled at the end, minima, final metrics; the same type and meaning as
 // run_in_process's RunResult) and what the recorder adds about the record.
@@ -34,6 +49,7 @@ struct RunSummary : RunStatistics {
   std::uint64_t state_ticks_missed = 0;    // gaps in the tick sequence after the first tick received
   std::uint64_t late_start_ticks = 0;      // lockstep: ticks before the first one received (a late recorder)
   bool complete = false;                   // states received, no gap after the first
+  StatesDigest states_digest;              // of every state recorded, in tick order
   std::uint64_t status_samples = 0;
   // Pace over the recorded span only, from the simulator's states
   // (SwarmState.real_time_factor etc.); summary.json's recorded_* keys.

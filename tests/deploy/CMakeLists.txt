@@ -3,7 +3,8 @@
 # container image and compose. Shell scripts: they skip with the reason
 # printed (exit 77, reported by ctest as Skipped) where they cannot run (not
 # root, no namespaces, no Docker daemon), never pass silently.
-# DDS domain ids 219-232 (219-227 taken; 229: tests/mcap; deploy/measure_discovery.sh uses 230).
+# DDS domain ids 219-232 (219-227 taken; 229: tests/mcap; deploy/measure_discovery.sh uses 230;
+# 231: deploy/identity_check.sh).
 set(SWARM_DEPLOY_TESTS
   "netns_three_hosts\;219\;three_hosts"
   "netns_shared_ip_private_shm\;220\;shared_ip"
@@ -21,6 +22,12 @@ foreach(entry ${SWARM_DEPLOY_TESTS})
            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${domain} ${case})
   set_tests_properties(deploy_${name} PROPERTIES LABELS deploy SKIP_RETURN_CODE 77 TIMEOUT 420)
 endforeach()
+# Lockstep on one emulated host and split over four: the same states to the
+# last bit (docs/deployment.md, "Identical across hosts").
+add_test(NAME deploy_netns_identical_across_hosts COMMAND ${PROJECT_SOURCE_DIR}/deploy/identity_check.sh
+         ${PROJECT_SOURCE_DIR}/deploy/scenarios/paper_delta.yaml --duration 20 --domain 231
+         --build-dir ${PROJECT_BINARY_DIR} --out ${PROJECT_BINARY_DIR}/test_runs/deploy_identity)
+set_tests_properties(deploy_netns_identical_across_hosts PROPERTIES LABELS deploy SKIP_RETURN_CODE 77 TIMEOUT 420)
 # Realtime: alone on the machine, so that other tests do not stall its clock.
 set_tests_properties(deploy_netns_link_cut PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME deploy_container_compose_paper_delta COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_container.sh
