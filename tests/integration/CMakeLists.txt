@@ -53,7 +53,7 @@ if(SWARM_FUZZ_CXX)
 else()
   message(STATUS "clang++ not found: fuzz tests (label fuzz) skipped; deploy/setup.sh installs clang-14")
 endif()
-# Latency and loss in simulated time (lockstep), domains 205-218.
+# Latency and loss in simulated time (lockstep), domains 205-216.
 swarm_process_test(test_simulated_faults SOURCES test_simulated_faults.cpp DEPS swarm::inprocess_run swarm::scenario swarm::link_faults)
 # Its sweep test runs bench/inprocess_faults through deploy/robustness_sweep.sh.
 if(SWARM_BUILD_BENCH)
