@@ -12,9 +12,10 @@ namespace swarm {
 int agent_main(int argc, char** argv, const LawFactory& make_law, const std::string& description) {
   CLI::App app{!description.empty() ? description :
                "agent: runs the scenario's control law (controller.law, docs/laws.md) for a vehicle. Each cycle it takes "
-               "the latest swarm/state, computes the law's force (the paper's: the potential field, eq. 26), "
-               "nested-saturation pitch and roll (49), (57) and PD altitude and yaw (27), (28), and publishes the "
-               "command on swarm/command in partition vehicle_<id>."};
+               "the latest view of its vehicle (swarm/vehicle_<id>/view: its own state and the neighbours its law "
+               "needs), computes the law's force (the paper's: the potential field, eq. 26), nested-saturation pitch "
+               "and roll (49), (57) and PD altitude and yaw (27), (28), and publishes the command on "
+               "swarm/vehicle_<id>/command (several vehicles per process: one CommandBatch per tick)."};
   std::string scenario_path, id_text;
   unsigned id = 0;
   swarm::AgentOptions options;
@@ -30,12 +31,23 @@ int agent_main(int argc, char** argv, const LawFactory& make_law, const std::str
   app.add_option("--sync", sync, "realtime: state = run each cycle as the state arrives (lowest latency; the "
                  "deadline timer is the watchdog); timer = absolute-deadline timer only")
       ->check(CLI::IsMember({"state", "timer"}))->capture_default_str();
+  std::string network_faults;
+  app.add_option("--network-faults", network_faults,
+                 "realtime: per-link faults on the neighbours' states as they arrive, e.g. delay=50,drop=0.2,seed=1 "
+                 "(from=IDS: only those senders; own state is onboard and never faulted; lockstep: give the spec to "
+                 "sim_world --state-faults instead)");
   app.add_option("--status-every", options.status_every, "publish agent status every n-th cycle (0 = never)")->check(CLI::NonNegativeNumber)->capture_default_str();
   swarm::process::add_common_flags(app, common);
   swarm::process::add_realtime_flags(app, realtime);
   if (const auto exit_code = swarm::process::parse_command_line(app, argc, argv)) return *exit_code;
   using swarm::process::ExitCode;
   options.sync_to_state = sync == "state";
+  try {
+    options.network_faults = swarm::LinkFaultSpec::parse(network_faults);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agent: --network-faults: %s\n", e.what());
+    return swarm::process::code(ExitCode::kUsage);
+  }
   std::string name;
   try {
     options.ids = !id_text.empty() ? swarm::parse_id_list(id_text) : std::vector<swarm::VehicleId>{};

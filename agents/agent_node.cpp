@@ -65,6 +65,9 @@ AgentNode::AgentNode(const Scenario& scenario, const AgentOptions& options, cons
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     agents_[i].id = options_.ids[i];
     partitions.push_back(msg::command_partition(agents_[i].id));
+    if (options_.network_faults.enabled())
+      agents_[i].network_faults = std::make_unique<NeighbourFaults>(
+          options_.network_faults, agents_[i].id, scenario_.world.tick_period(), input_timeout_s_);
   }
   if (agents_.size() == 1) {
     agents_[0].writer = std::make_unique<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>>(
@@ -158,9 +161,27 @@ void AgentNode::refresh_mission() {
   mission_ = m;  // m.revisions == r: taken under one lock
 }
 
+void AgentNode::apply_network_faults(Agent& a) {
+  // Each view passes through the links once, when a cycle first takes it (with
+  // --sync state: as it arrives); every cycle then acts on what has arrived.
+  const double now_s = static_cast<double>(steady_ns()) * 1e-9;
+  if (!a.faults_received_any || a.view.tick > a.faults_received_tick) {
+    a.network_faults->receive(now_s, a.view.tick, a.view.neighbours);
+    a.faults_received_any = true;
+    a.faults_received_tick = a.view.tick;
+  }
+  a.view.neighbours_stale += a.network_faults->act_on(now_s, a.view.neighbours);
+}
+
 void AgentNode::cycle(Agent& a, std::int64_t now_ns) {
   const msg::VehicleView& s = a.cycle_view;
   dds::from_msg(s, a.view);
+  if (a.network_faults && !s.lockstep()) {
+    apply_network_faults(a);
+  } else if (a.network_faults && !a.faults_received_any) {
+    spdlog::warn("--network-faults ignored: a lockstep simulator applies network faults itself (sim_world --state-faults)");
+    a.faults_received_any = true;
+  }
   view_vehicles(a.view, a.vehicles);
   const AgentCycleResult r = law_->compute({a.id, a.vehicles, a.formation, mission_.goal, mission_.obstacles});
   if (!r.self_found) return;  // the simulator does not know this vehicle (yet)
@@ -207,7 +228,7 @@ void AgentNode::cycle(Agent& a, std::int64_t now_ns) {
     st.loop_period(period);
     st.overruns(a.overruns);
     st.state_age(static_cast<double>(now_ns - s.wall_stamp_ns()) * 1e-9);
-    st.neighbours_lost(r.neighbours_lost + s.neighbours_stale());
+    st.neighbours_lost(r.neighbours_lost + a.view.neighbours_stale);
     st.samples_rejected(mission_listener_->rejected());
     st.failsafe_hold(false);
     a.status_pending = true;

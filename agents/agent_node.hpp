@@ -20,6 +20,7 @@
 #include "core/agent_views.hpp"
 #include "core/control_law.hpp"
 #include "core/link_faults.hpp"
+#include "core/neighbour_faults.hpp"
 #include "core/scenario.hpp"
 #include "dds/mission_channel.hpp"
 #include "dds/participant.hpp"
@@ -40,6 +41,10 @@ struct AgentOptions {
   // Realtime: true runs each cycle as its state arrives (at most rate_hz, the
   // deadline loop as watchdog); false runs on the absolute-deadline timer alone.
   bool sync_to_state = true;
+  // Realtime: per-link network faults j -> i on the neighbour entries of each
+  // view, applied on receipt (core/neighbour_faults.hpp); own state untouched.
+  // Lockstep views already carry sim_world's simulated-time faults: ignored there.
+  LinkFaultSpec network_faults;
 };
 
 class AgentNode {
@@ -61,6 +66,9 @@ class AgentNode {
     bool cycle_view_valid = false;   // realtime: a view was there to take (cycle_mutex_)
     VehicleView view;                // cycle_view converted (cycle_mutex_), reused
     std::vector<VehicleSnapshot> vehicles;  // the law's input from it, reused
+    std::unique_ptr<NeighbourFaults> network_faults;  // realtime --network-faults (cycle_mutex_)
+    bool faults_received_any = false;                 // a view went through network_faults (cycle_mutex_)
+    std::uint64_t faults_received_tick = 0;           // the newest such view's tick (cycle_mutex_)
     // One vehicle per process: its own writer on its command topic. Several:
     // none (the process's batch writer).
     std::unique_ptr<dds::Writer<msg::ControlCommand, msg::ControlCommandPubSubType>> writer;
@@ -81,6 +89,8 @@ class AgentNode {
   // simulator (the tick's frame is here); `tick` is that tick.
   bool frame_complete_locked(std::uint64_t& tick) const;
   void refresh_mission();
+  // Realtime --network-faults on a.view's neighbour entries (own state untouched).
+  void apply_network_faults(Agent& a);
   // One agent's cycle on a.cycle_view.
   void cycle(Agent& agent, std::int64_t now_ns);
   void publish_hold_status(Agent& agent, const msg::VehicleView& last_view, std::int64_t now_ns);

@@ -23,12 +23,14 @@
 #   --status-every N            agents publish their status (status.csv) every N-th cycle, 0 = never
 #                               (default 10 in lockstep: a status per cycle costs a sample and a
 #                               recorder wake-up on every tick; 1 in realtime)
-#   --state-faults SPEC         faults on the states the agents receive, e.g. delay=50,jitter=10,drop=0.2,seed=1
-#                               (also burst=LEN_MS@FRACTION; vehicles=2,3: see docs/robustness.md)
+#   --state-faults SPEC         faults on the neighbours' states each agent receives, per link j -> i
+#                               (own state is onboard, never faulted), e.g. delay=50,jitter=10,drop=0.2,seed=1
+#                               (also burst=LEN_MS@FRACTION; vehicles=2,3 receivers, from=4 senders: docs/robustness.md)
 #   --command-faults SPEC       faults on the commands the agents send
 #   --fault-layer sim|wire      sim (lockstep default): the simulator applies the specs in simulated
 #                               time, deterministic from their seeds; wire (realtime default, the only
-#                               choice there): the DDS fault transport delays and drops real datagrams
+#                               choice there): each agent applies the state spec to the neighbours of the
+#                               views as they arrive, the DDS fault transport delays and drops its commands
 #   --out DIR                   base directory of run directories (default runs)
 #   --run-dir DIR               exact run directory
 #   --build-dir DIR             where the executables are (default: build, or $SWARM_BUILD_DIR)
@@ -178,16 +180,17 @@ on_signal() {
 }
 trap on_signal INT TERM
 
-# Faults. sim: sim_world applies both specs in simulated time. wire: sim_world's
-# --faults faults every state it sends, an agent's its commands; vehicles= then
-# selects the agent processes that get the command spec, and cannot select
-# state links (one state stream for everyone).
-SIM_FAULTS=(); AGENT_FAULTS=(); WIRE_FAULT_IDS=""
+# Faults. sim: sim_world applies both specs in simulated time (the state spec
+# per link j -> i on the neighbours in each view). wire (realtime): each agent
+# applies the state spec per link to the neighbours of the views it receives
+# (agent --network-faults; own state is onboard and never faulted), and an
+# agent's DDS fault transport delays and drops its commands; vehicles= of the
+# command spec selects the agent processes that get it.
+SIM_FAULTS=(); AGENT_FAULTS=(); AGENT_NETWORK_FAULTS=(); WIRE_FAULT_IDS=""
 if [ "$FAULT_LAYER" = sim ]; then
   [ -n "$STATE_FAULTS" ] && SIM_FAULTS+=(--state-faults "$STATE_FAULTS")
   [ -n "$COMMAND_FAULTS" ] && SIM_FAULTS+=(--command-faults "$COMMAND_FAULTS")
 else
-  [[ "$STATE_FAULTS" == *vehicles=* ]] && die "--state-faults vehicles= needs --fault-layer sim (on the wire one state stream reaches every agent)"
   if [[ "$COMMAND_FAULTS" == *vehicles=* ]]; then
     # "delay=50,vehicles=2,3,drop=0.1" -> ids "2,3", spec "delay=50,drop=0.1"
     rest="${COMMAND_FAULTS#*vehicles=}"; kept="${COMMAND_FAULTS%%vehicles=*}"
@@ -201,7 +204,7 @@ else
     WIRE_FAULT_IDS=",$ids_part,"
     [ "$PER_PROC" -eq 1 ] || die "--command-faults vehicles= on the wire needs --agents-per-process 1"
   fi
-  [ -n "$STATE_FAULTS" ] && SIM_FAULTS=(--faults "$STATE_FAULTS")
+  [ -n "$STATE_FAULTS" ] && AGENT_NETWORK_FAULTS=(--network-faults "$STATE_FAULTS")
   [ -n "$COMMAND_FAULTS" ] && AGENT_FAULTS=(--faults "$COMMAND_FAULTS")
 fi
 SIM_TRANSPORT=("${COMMON[@]}" "${SEC_SIM[@]}")
@@ -218,7 +221,7 @@ for g in "${GROUPS_[@]}"; do
   GROUP_FAULTS=("${AGENT_FAULTS[@]}")
   [ -n "$WIRE_FAULT_IDS" ] && [[ "$WIRE_FAULT_IDS" != *",$g,"* ]] && GROUP_FAULTS=()
   mapfile -t SEC_AGENT < <(sec_agent "$g")
-  launched "$AGENT_EXE" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
+  launched "$AGENT_EXE" "$SCENARIO" --ids "$g" "${COMMON[@]}" "${SEC_AGENT[@]}" --status-every "$STATUS_EVERY" "${GROUP_FAULTS[@]}" "${AGENT_NETWORK_FAULTS[@]}" "${RT[@]}" > "$RUN_DIR/agent_${g//,/_}.log" 2>&1 &
   PIDS+=($!); NAMES+=("agent $g"); LOGS+=("$RUN_DIR/agent_${g//,/_}.log")
 done
 launched "$BUILD/ground_station/ground_station" "${COMMON[@]}" "${SEC_GS[@]}" record "$SCENARIO" --run-dir "$RUN_DIR" "${DUR_ARGS[@]}" $UNTIL $QUIET \

@@ -208,7 +208,6 @@ TEST(SimulatedFaults, LauncherAppliesTheSpecsInSimulatedTime) {
   EXPECT_LT(f["commands_lost"].get<int>(), 320) << f.dump();
   for (const auto& [args, needle] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"--clock", "realtime", "--command-faults", "vehicles=2-3,drop=0.1"}, "not ranges"},
-           {{"--clock", "realtime", "--state-faults", "delay=5,vehicles=2"}, "one state stream"},
            {{"--clock", "realtime", "--fault-layer", "sim"}, "needs --clock lockstep"}}) {
     std::vector<std::string> argv{"/bin/bash", source_dir() + "/deploy/run_swarm.sh", scenario("paper_delta.yaml"),
                                   "--domain", "214", "--build-dir", build_dir()};
