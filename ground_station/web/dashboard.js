@@ -15,7 +15,7 @@ const actx = arena.getContext("2d"), pctx = plot.getContext("2d");
 const dashboard = {          // read by the browser test (tests/browser/)
   state: null,
   updates: 0,                // states drawn
-  drawn: [],                 // [{id, x, y}] screen positions of the last frame (CSS px)
+  // drawn: [{id, x, y}] screen positions of the last frame (CSS px), defined below
   view: { cx: 0, cy: 0, scale: 40 },  // world centre (m) and px per m
   worldToScreen: (x, y) => worldToScreen(x, y),
   screenToWorld: (px, py) => screenToWorld(px, py),
@@ -25,7 +25,7 @@ const dashboard = {          // read by the browser test (tests/browser/)
 };
 window.dashboard = dashboard;
 
-const trails = new Map();    // id -> [[x, y], ...]
+const trails = new Map();    // id -> {x, y: Float64Array ring, head, count}
 let history = { t: [], max: [], rms: [], sep: [] };
 let tolerance = 0.05;
 let lastTime = null, lastEvent = 0, eventsBusy = false;
@@ -35,44 +35,49 @@ let hovering = false;        // the pointer is on the map
 let lastHealth = 0;          // when the health table was last rebuilt (ms)
 
 // ---- view: world metres <-> canvas pixels ----------------------------------
-function canvasSize(c) {
-  const r = c.getBoundingClientRect(), dpr = window.devicePixelRatio || 1;
+// The arena's border box (CSS px) is read once per frame (and by the event
+// handlers): reading it per point forced a layout query for every trail point.
+let box = { left: 0, top: 0, width: 800, height: 600 };
+function readBox() { box = arena.getBoundingClientRect(); return box; }
+function canvasSize(c, r) {
+  const dpr = window.devicePixelRatio || 1;
   const w = Math.max(1, Math.round(r.width * dpr)), h = Math.max(1, Math.round(r.height * dpr));
   if (c.width !== w || c.height !== h) { c.width = w; c.height = h; }
   return { w: r.width, h: r.height, dpr };
 }
-function worldToScreen(x, y) {
-  const r = arena.getBoundingClientRect(), v = dashboard.view;
-  return { x: r.width / 2 + (x - v.cx) * v.scale, y: r.height / 2 - (y - v.cy) * v.scale };
-}
+const view = dashboard.view;
+function sx(x) { return box.width / 2 + (x - view.cx) * view.scale; }
+function sy(y) { return box.height / 2 - (y - view.cy) * view.scale; }
+function worldToScreen(x, y) { readBox(); return { x: sx(x), y: sy(y) }; }
 function screenToWorld(px, py) {
-  const r = arena.getBoundingClientRect(), v = dashboard.view;
-  return { x: v.cx + (px - r.width / 2) / v.scale, y: v.cy - (py - r.height / 2) / v.scale };
+  readBox();
+  return { x: view.cx + (px - box.width / 2) / view.scale, y: view.cy - (py - box.height / 2) / view.scale };
 }
 // Fits the vehicles, goal and obstacles with a margin; changes only when
 // something leaves the view or fills less than a third of it, so a click
 // lands where it was aimed.
 function fitView(s) {
-  const xs = [], ys = [];
-  for (const v of s.vehicles) { xs.push(v.position[0]); ys.push(v.position[1]); }
+  let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity;
+  const take = (x, y) => { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); };
+  for (const v of s.vehicles) take(v.position[0], v.position[1]);
   const m = s.mission;
-  if (m && m.goal) { xs.push(m.goal[0]); ys.push(m.goal[1]); }
-  if (m) for (const o of m.obstacles) { xs.push(o.x - o.radius, o.x + o.radius); ys.push(o.y - o.radius, o.y + o.radius); }
-  if (!xs.length) return;
-  const r = arena.getBoundingClientRect();
-  const x0 = Math.min(...xs) - 2, x1 = Math.max(...xs) + 2, y0 = Math.min(...ys) - 2, y1 = Math.max(...ys) + 2;
-  const want = Math.min(r.width / Math.max(x1 - x0, 6), r.height / Math.max(y1 - y0, 6));
-  const v = dashboard.view;
-  const tl = screenToWorld(0, 0), br = screenToWorld(r.width, r.height);
-  const outside = x0 < tl.x || x1 > br.x || y1 > tl.y || y0 < br.y;
+  if (m && m.goal) take(m.goal[0], m.goal[1]);
+  if (m) for (const o of m.obstacles) { take(o.x - o.radius, o.y - o.radius); take(o.x + o.radius, o.y + o.radius); }
+  if (x0 > x1) return;
+  x0 -= 2; x1 += 2; y0 -= 2; y1 += 2;
+  const want = Math.min(box.width / Math.max(x1 - x0, 6), box.height / Math.max(y1 - y0, 6));
+  const left = view.cx - box.width / 2 / view.scale, right = view.cx + box.width / 2 / view.scale;
+  const top = view.cy + box.height / 2 / view.scale, bottom = view.cy - box.height / 2 / view.scale;
+  const outside = x0 < left || x1 > right || y1 > top || y0 < bottom;
   // Zooming in waits while the pointer is on the map: a click lands where it was aimed.
-  const small = !hovering && (x1 - x0) * v.scale < r.width / 3 && (y1 - y0) * v.scale < r.height / 3;
+  const small = !hovering && (x1 - x0) * view.scale < box.width / 3 && (y1 - y0) * view.scale < box.height / 3;
   if (outside || small || dashboard.updates === 0) {
-    v.scale = want; v.cx = (x0 + x1) / 2; v.cy = (y0 + y1) / 2;
+    view.scale = want; view.cx = (x0 + x1) / 2; view.cy = (y0 + y1) / 2;
   }
 }
 
 // ---- drawing -----------------------------------------------------------------
+const EDGE_STEPS = 10;  // colour steps from the tolerance to 0.5 m
 function edgeColour(err) {
   // green within the settle tolerance, to red at 0.5 m
   const a = Math.min(1, Math.max(0, (Math.abs(err) - tolerance) / (0.5 - tolerance)));
@@ -84,112 +89,145 @@ function gridStep(scale) {
   for (const s of [0.5, 1, 2, 5, 10, 20, 50]) if (s * scale >= 40) return s;
   return 100;
 }
-function drawArena(s) {
-  const { w, h, dpr } = canvasSize(arena);
-  actx.setTransform(dpr, 0, 0, dpr, 0, 0);
-  actx.clearRect(0, 0, w, h);
-  const v = dashboard.view;
-  // grid and labels
-  const step = gridStep(v.scale), tl = screenToWorld(0, 0), br = screenToWorld(w, h);
+// The vehicles' screen positions of the last frame (CSS px), in the order of
+// state.vehicles; dashboard.drawn builds its objects from them on request.
+let drawnIds = [], drawnX = new Float64Array(0), drawnY = new Float64Array(0);
+Object.defineProperty(dashboard, "drawn", {
+  get: () => drawnIds.map((id, k) => ({ id, x: drawnX[k], y: drawnY[k] })),
+});
+const edgeBuckets = Array.from({ length: EDGE_STEPS + 2 }, () => []);  // [index of i, index of j, ...] per colour
+
+function drawGrid(w, h) {
+  const step = gridStep(view.scale);
+  const xLeft = view.cx - w / 2 / view.scale, xRight = view.cx + w / 2 / view.scale;
+  const yBottom = view.cy - h / 2 / view.scale, yTop = view.cy + h / 2 / view.scale;
   actx.strokeStyle = "#eceff2"; actx.fillStyle = "#9aa3ad"; actx.lineWidth = 1; actx.font = "10px sans-serif";
-  for (let x = Math.ceil(tl.x / step) * step; x <= br.x; x += step) {
-    const p = worldToScreen(x, 0); actx.beginPath(); actx.moveTo(p.x, 0); actx.lineTo(p.x, h); actx.stroke();
-    actx.fillText(`${+x.toFixed(1)}`, p.x + 2, h - 3);
-  }
-  for (let y = Math.ceil(br.y / step) * step; y <= tl.y; y += step) {
-    const p = worldToScreen(0, y); actx.beginPath(); actx.moveTo(0, p.y); actx.lineTo(w, p.y); actx.stroke();
-    actx.fillText(`${+y.toFixed(1)}`, 2, p.y - 2);
-  }
+  actx.beginPath();
+  for (let x = Math.ceil(xLeft / step) * step; x <= xRight; x += step) { actx.moveTo(sx(x), 0); actx.lineTo(sx(x), h); }
+  for (let y = Math.ceil(yBottom / step) * step; y <= yTop; y += step) { actx.moveTo(0, sy(y)); actx.lineTo(w, sy(y)); }
+  actx.stroke();
+  for (let x = Math.ceil(xLeft / step) * step; x <= xRight; x += step) actx.fillText(`${+x.toFixed(1)}`, sx(x) + 2, h - 3);
+  for (let y = Math.ceil(yBottom / step) * step; y <= yTop; y += step) actx.fillText(`${+y.toFixed(1)}`, 2, sy(y) - 2);
+}
+
+function drawMission(s) {
   if (s.world_known) {  // world limits
-    const a = worldToScreen(s.limits.x_min, s.limits.y_max), b = worldToScreen(s.limits.x_max, s.limits.y_min);
-    actx.strokeStyle = "#c2c8cf"; actx.setLineDash([6, 4]); actx.strokeRect(a.x, a.y, b.x - a.x, b.y - a.y); actx.setLineDash([]);
+    const l = s.limits;
+    actx.strokeStyle = "#c2c8cf"; actx.setLineDash([6, 4]);
+    actx.strokeRect(sx(l.x_min), sy(l.y_max), sx(l.x_max) - sx(l.x_min), sy(l.y_min) - sy(l.y_max)); actx.setLineDash([]);
   }
   const m = s.mission;
-  // obstacles
-  if (m) for (const o of m.obstacles) {
+  if (!m) return;
+  for (const o of m.obstacles) {
     const dragged = drag && drag.id === o.id && drag.moved;
-    const c = worldToScreen(dragged ? drag.x : o.x, dragged ? drag.y : o.y);
-    actx.beginPath(); actx.arc(c.x, c.y, Math.max(2, o.radius * v.scale), 0, 2 * Math.PI);
+    const cx = sx(dragged ? drag.x : o.x), cy = sy(dragged ? drag.y : o.y);
+    actx.beginPath(); actx.arc(cx, cy, Math.max(2, o.radius * view.scale), 0, 2 * Math.PI);
     actx.fillStyle = dragged ? "rgba(120,120,120,0.25)" : "rgba(90,98,108,0.35)"; actx.fill();
     actx.strokeStyle = "#5a626c"; actx.stroke();
-    actx.fillStyle = "#2b3137"; actx.fillText(`obstacle ${o.id}`, c.x - 20, c.y + 3);
+    actx.fillStyle = "#2b3137"; actx.fillText(`obstacle ${o.id}`, cx - 20, cy + 3);
   }
-  // goal
-  if (m && m.goal) {
-    const g = worldToScreen(m.goal[0], m.goal[1]);
+  if (m.goal) {
+    const gx = sx(m.goal[0]), gy = sy(m.goal[1]);
     actx.strokeStyle = "#8250df"; actx.lineWidth = 2;
-    actx.beginPath(); actx.moveTo(g.x - 8, g.y - 8); actx.lineTo(g.x + 8, g.y + 8); actx.moveTo(g.x + 8, g.y - 8); actx.lineTo(g.x - 8, g.y + 8); actx.stroke();
-    actx.beginPath(); actx.arc(g.x, g.y, 11, 0, 2 * Math.PI); actx.stroke(); actx.lineWidth = 1;
-    actx.fillStyle = "#8250df"; actx.fillText("goal", g.x + 13, g.y - 6);
+    actx.beginPath(); actx.moveTo(gx - 8, gy - 8); actx.lineTo(gx + 8, gy + 8); actx.moveTo(gx + 8, gy - 8); actx.lineTo(gx - 8, gy + 8); actx.stroke();
+    actx.beginPath(); actx.arc(gx, gy, 11, 0, 2 * Math.PI); actx.stroke(); actx.lineWidth = 1;
+    actx.fillStyle = "#8250df"; actx.fillText("goal", gx + 13, gy - 6);
   }
-  // trails: one path for all of them (one stroke, not one per vehicle)
+}
+
+// Trails: one path for all of them (one stroke, not one per vehicle).
+function drawTrails(points) {
   actx.strokeStyle = "rgba(31,111,235,0.25)";
   actx.beginPath();
-  for (const [, pts] of trails) {
-    if (pts.length < 2) continue;
-    let p = worldToScreen(pts[0][0], pts[0][1]); actx.moveTo(p.x, p.y);
-    for (let i = 1; i < pts.length; ++i) { p = worldToScreen(pts[i][0], pts[i][1]); actx.lineTo(p.x, p.y); }
+  for (const t of trails.values()) {
+    const n = Math.min(t.count, points);
+    if (n < 2) continue;
+    let k = (t.head - n + TRAIL_POINTS) % TRAIL_POINTS;
+    actx.moveTo(sx(t.x[k]), sy(t.y[k]));
+    for (let i = 1; i < n; ++i) { k = (k + 1) % TRAIL_POINTS; actx.lineTo(sx(t.x[k]), sy(t.y[k])); }
   }
   actx.stroke();
-  // formation edges, coloured by |L_ijd - L_ij|: one path per colour step
-  // (10 steps from the tolerance to 0.5 m), not one stroke per edge
-  const pos = new Map(s.vehicles.map((q) => [q.id, q.position]));
-  actx.lineWidth = s.vehicles.length > 30 ? 1 : 2;
-  const buckets = new Map();
+}
+
+// Formation edges, coloured by |L_ijd - L_ij|: one path per colour step, not
+// one stroke per edge.
+function drawEdges(s, index) {
+  for (const b of edgeBuckets) b.length = 0;
   for (const [i, j, , err] of s.errors.pairs) {
-    const a = pos.get(i), b = pos.get(j);
-    if (!a || !b) continue;
-    const step = Math.abs(err) <= tolerance ? -1 : Math.min(10, Math.round(10 * (Math.abs(err) - tolerance) / (0.5 - tolerance)));
-    if (!buckets.has(step)) buckets.set(step, []);
-    buckets.get(step).push(a, b);
+    const a = index.get(i), b = index.get(j);
+    if (a === undefined || b === undefined) continue;
+    const e = Math.abs(err);
+    const step = e <= tolerance ? 0 : 1 + Math.min(EDGE_STEPS, Math.round(EDGE_STEPS * (e - tolerance) / (0.5 - tolerance)));
+    edgeBuckets[step].push(a, b);
   }
-  for (const [step, ends] of buckets) {
-    actx.strokeStyle = step < 0 ? edgeColour(0) : edgeColour(tolerance + step / 10 * (0.5 - tolerance) + 1e-9);
+  actx.lineWidth = s.vehicles.length > 30 ? 1 : 2;
+  edgeBuckets.forEach((ends, step) => {
+    if (!ends.length) return;
+    actx.strokeStyle = step === 0 ? edgeColour(0) : edgeColour(tolerance + (step - 1) / EDGE_STEPS * (0.5 - tolerance) + 1e-9);
     actx.beginPath();
     for (let k = 0; k < ends.length; k += 2) {
-      const pa = worldToScreen(ends[k][0], ends[k][1]), pb = worldToScreen(ends[k + 1][0], ends[k + 1][1]);
-      actx.moveTo(pa.x, pa.y); actx.lineTo(pb.x, pb.y);
+      actx.moveTo(drawnX[ends[k]], drawnY[ends[k]]); actx.lineTo(drawnX[ends[k + 1]], drawnY[ends[k + 1]]);
     }
     actx.stroke();
-  }
-  actx.lineWidth = 1;
-  // vehicles: body, heading (yaw), id
-  const r = Math.max(3, Math.min(9, 0.18 * v.scale)), labels = s.vehicles.length <= 30 || v.scale > 30;
-  const leader = m ? m.formation.leader : 0;
-  dashboard.drawn = [];
-  const byMode = new Map();
-  for (const q of s.vehicles) {
-    const p = worldToScreen(q.position[0], q.position[1]);
-    dashboard.drawn.push({ id: q.id, x: p.x, y: p.y });
-    if (!byMode.has(q.mode)) byMode.set(q.mode, []);
-    byMode.get(q.mode).push(p);
-  }
-  for (const [mode, pts] of byMode) {  // bodies: one fill per mode
-    actx.fillStyle = MODE_COLOUR[mode] || "#000";
-    actx.beginPath();
-    for (const p of pts) { actx.moveTo(p.x + r, p.y); actx.arc(p.x, p.y, r, 0, 2 * Math.PI); }
-    actx.fill();
-  }
-  actx.strokeStyle = "#1d232a"; actx.beginPath();  // headings (yaw): one stroke
-  s.vehicles.forEach((q, k) => {
-    const p = dashboard.drawn[k], yaw = q.yaw || 0;
-    actx.moveTo(p.x, p.y); actx.lineTo(p.x + Math.cos(yaw) * (r + 7), p.y - Math.sin(yaw) * (r + 7));
   });
+  actx.lineWidth = 1;
+}
+
+// Vehicles: body (one fill per mode), heading (yaw, one stroke), leader ring, id.
+function drawVehicles(s) {
+  const n = s.vehicles.length;
+  const r = Math.max(3, Math.min(9, 0.18 * view.scale)), labels = n <= 30 || view.scale > 30;
+  const leader = s.mission ? s.mission.formation.leader : 0;
+  for (const mode of Object.keys(MODE_COLOUR).concat(["?"])) {
+    actx.beginPath();
+    let any = false;
+    for (let k = 0; k < n; ++k) {
+      const q = s.vehicles[k];
+      if ((MODE_COLOUR[q.mode] ? q.mode : "?") !== mode) continue;
+      actx.moveTo(drawnX[k] + r, drawnY[k]); actx.arc(drawnX[k], drawnY[k], r, 0, 2 * Math.PI); any = true;
+    }
+    if (any) { actx.fillStyle = MODE_COLOUR[mode] || "#000"; actx.fill(); }
+  }
+  actx.strokeStyle = "#1d232a"; actx.beginPath();
+  for (let k = 0; k < n; ++k) {
+    const yaw = s.vehicles[k].yaw || 0;
+    actx.moveTo(drawnX[k], drawnY[k]); actx.lineTo(drawnX[k] + Math.cos(yaw) * (r + 7), drawnY[k] - Math.sin(yaw) * (r + 7));
+  }
   actx.stroke();
   actx.fillStyle = "#1d232a";
-  s.vehicles.forEach((q, k) => {
-    const p = dashboard.drawn[k];
-    if (q.id === leader) { actx.strokeStyle = "#8250df"; actx.lineWidth = 2; actx.beginPath(); actx.arc(p.x, p.y, r + 3, 0, 2 * Math.PI); actx.stroke(); actx.lineWidth = 1; }
-    if (labels) actx.fillText(String(q.id), p.x + r + 2, p.y - r);
-  });
-  if (!s.vehicles.length) {
+  for (let k = 0; k < n; ++k) {
+    const q = s.vehicles[k];
+    if (q.id === leader) { actx.strokeStyle = "#8250df"; actx.lineWidth = 2; actx.beginPath(); actx.arc(drawnX[k], drawnY[k], r + 3, 0, 2 * Math.PI); actx.stroke(); actx.lineWidth = 1; }
+    if (labels) actx.fillText(String(q.id), drawnX[k] + r + 2, drawnY[k] - r);
+  }
+}
+
+function drawArena(s) {
+  const { w, h, dpr } = canvasSize(arena, box);
+  actx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  actx.clearRect(0, 0, w, h);
+  const n = s.vehicles.length;
+  if (drawnX.length !== n) { drawnX = new Float64Array(n); drawnY = new Float64Array(n); }
+  drawnIds = new Array(n);
+  const index = new Map();
+  for (let k = 0; k < n; ++k) {
+    const q = s.vehicles[k];
+    drawnIds[k] = q.id; drawnX[k] = sx(q.position[0]); drawnY[k] = sy(q.position[1]);
+    index.set(q.id, k);
+  }
+  drawGrid(w, h);
+  drawMission(s);
+  drawTrails(n > 30 ? TRAIL_POINTS / 4 : TRAIL_POINTS);  // 2.5 s each above 30 vehicles
+  drawEdges(s, index);
+  drawVehicles(s);
+  if (!n) {
     actx.fillStyle = "#6b7480"; actx.font = "16px sans-serif";
     actx.fillText(s.world_known ? "waiting for states…" : "no swarm on this DDS domain yet", 20, 30);
   }
 }
 
 function drawPlot() {
-  const { w, h, dpr } = canvasSize(plot);
+  const { w, h, dpr } = canvasSize(plot, plot.getBoundingClientRect());
   pctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   pctx.clearRect(0, 0, w, h);
   const left = 44, right = w - 8, top = 8, bottom = h - 18;
@@ -224,49 +262,96 @@ function drawPlot() {
 
 function fmt(v, digits) { return v === null || v === undefined ? "—" : Number(v).toFixed(digits); }
 
+// Writes an element's text only when it changed: an unchanged page needs no
+// new layout.
+const shown = new Map();
+function setText(id, text, className) {
+  const last = shown.get(id);
+  if (last && last.text === text && last.className === className) return;
+  const el = $(id);
+  if (!last || last.text !== text) el.textContent = text;
+  if (className !== undefined && (!last || last.className !== className)) el.className = className;
+  shown.set(id, { text, className });
+}
+
+let controlsEnabled = null;
 function updatePanels(s) {
-  $("scenario").textContent = s.scenario || "—";
-  $("simtime").textContent = fmt(s.time, 2);
-  $("clock").textContent = s.clock || "—";
-  $("speed").textContent = s.speed > 0 ? fmt(s.speed, 2) : "—";
-  $("link").textContent = s.connected ? `${s.vehicles.length} vehicles` : "no states";
-  $("link").className = s.connected ? "" : "down";
+  setText("scenario", s.scenario || "—");
+  setText("simtime", fmt(s.time, 2));
+  setText("clock", s.clock || "—");
+  setText("speed", s.speed > 0 ? fmt(s.speed, 2) : "—");
+  setText("link", s.connected ? `${s.vehicles.length} vehicles` : "no states", s.connected ? "" : "down");
   const e = s.errors;
-  $("errors").textContent = `max ${fmt(e.max, 3)} · rms ${fmt(e.rms, 3)} · goal ${fmt(e.goal, 3)} · min sep ${fmt(e.min_separation, 2)} m`;
+  setText("errors", `max ${fmt(e.max, 3)} · rms ${fmt(e.rms, 3)} · goal ${fmt(e.goal, 3)} · min sep ${fmt(e.min_separation, 2)} m`);
   const m = s.mission;
   if (m) {
     const goal = m.goal ? `(${fmt(m.goal[0], 2)}, ${fmt(m.goal[1], 2)})` : "none";
-    $("mission").textContent = `formation '${m.formation.name}' rev ${m.revisions.formation}, leader ${m.formation.leader}; ` +
-      `goal ${goal} rev ${m.revisions.goal}; ${m.obstacles.length} obstacles rev ${m.revisions.obstacles}`;
+    setText("mission", `formation '${m.formation.name}' rev ${m.revisions.formation}, leader ${m.formation.leader}; ` +
+      `goal ${goal} rev ${m.revisions.goal}; ${m.obstacles.length} obstacles rev ${m.revisions.obstacles}`);
     const sel = $("leader"), ids = m.formation.members.join(",");
     if (sel.dataset.ids !== ids) {
       sel.dataset.ids = ids; sel.textContent = "";
       for (const id of m.formation.members) { const o = document.createElement("option"); o.value = o.textContent = id; sel.appendChild(o); }
     }
-    if (document.activeElement !== sel) sel.value = String(m.formation.leader);
+    if (document.activeElement !== sel && sel.value !== String(m.formation.leader)) sel.value = String(m.formation.leader);
   }
   // controls: enabled only when this server may change the mission
   const enabled = s.controls.enabled;
-  for (const el of document.querySelectorAll("#controls input, #controls select, #controls button")) el.disabled = !enabled;
-  $("readonly").hidden = enabled;
-  $("readonly").textContent = enabled ? "" : `Controls disabled: ${s.controls.reason}`;
-  // health: rebuilding 100 rows is the costliest part of a frame; twice a second is enough to read
-  const now = performance.now();
-  if (now - lastHealth < 500) return;
-  lastHealth = now;
-  const modes = new Map(s.vehicles.map((q) => [q.id, q.mode]));
-  const rows = [];
-  for (const a of s.health) {
-    const bad = (c) => (c ? " class=bad" : "");
-    rows.push(`<tr><td>${a.id}</td><td${bad(modes.get(a.id) !== "active" || a.failsafe_hold)}>${a.failsafe_hold ? "hold" : (modes.get(a.id) || "?")}</td>` +
-      `<td>${fmt(a.loop_period * 1e3, 1)}</td><td${bad(a.state_age > 0.1)}>${fmt(a.state_age * 1e3, 1)}</td>` +
-      `<td${bad(a.neighbours_lost > 0)}>${a.neighbours_lost}</td><td${bad(a.rejects > 0)}>${a.rejects}</td>` +
-      `<td${bad(a.overruns > 0)}>${a.overruns}</td><td${bad(a.age > 1)}>${fmt(a.age, 1)}</td></tr>`);
+  if (enabled !== controlsEnabled) {
+    controlsEnabled = enabled;
+    for (const el of document.querySelectorAll("#controls input, #controls select, #controls button")) el.disabled = !enabled;
+    $("readonly").hidden = enabled;
   }
-  const html = rows.join("");
+  setText("readonly", enabled ? "" : `Controls disabled: ${s.controls.reason}`);
+  // health: twice a second is enough to read
+  const now = performance.now();
+  if (now - lastHealth < HEALTH_MS) return;
+  lastHealth = now;
+  updateHealth(s);
+}
+
+// ---- agents' health ------------------------------------------------------------
+// The table holds only the rows in view of its scroll box (with spacer rows
+// above and below, each row HEALTH_ROW_PX high): 256 rows rebuilt and laid
+// out twice a second cost more than a frame. The heading counts the agents
+// and names those with a cell that needs a look, wherever they are scrolled.
+const HEALTH_ROW_PX = 18;     // #health td height in dashboard.css
+const HEALTH_MS = 500;        // how often the table is rebuilt
+const healthBox = $("healthbox");
+let healthScroll = 0, healthHeight = 260, healthRows = [];
+function healthRow(a) {
+  const bad = (c) => (c ? " class=bad" : "");
+  return `<tr><td>${a.id}</td><td${bad(a.modeBad)}>${a.modeText}</td>` +
+    `<td>${fmt(a.loop_period * 1e3, 1)}</td><td${bad(a.state_age > 0.1)}>${fmt(a.state_age * 1e3, 1)}</td>` +
+    `<td${bad(a.neighbours_lost > 0)}>${a.neighbours_lost}</td><td${bad(a.rejects > 0)}>${a.rejects}</td>` +
+    `<td${bad(a.overruns > 0)}>${a.overruns}</td><td${bad(a.age > 1)}>${fmt(a.age, 1)}</td></tr>`;
+}
+function updateHealth(s) {
+  const modes = new Map(s.vehicles.map((q) => [q.id, q.mode]));
+  const look = [];
+  healthRows = s.health.map((a) => {
+    const mode = modes.get(a.id);
+    const row = Object.assign({ modeText: a.failsafe_hold ? "hold" : (mode || "?"), modeBad: mode !== "active" || a.failsafe_hold }, a);
+    if (row.modeBad || a.state_age > 0.1 || a.neighbours_lost > 0 || a.rejects > 0 || a.overruns > 0 || a.age > 1) look.push(a.id);
+    return row;
+  });
+  const names = look.length > 8 ? `${look.slice(0, 8).join(", ")}, …` : look.join(", ");
+  setText("healthsummary", `${healthRows.length} agents` + (look.length ? `, ${look.length} need a look (${names})` : ""));
+  renderHealth();
+}
+function renderHealth() {
+  const n = healthRows.length;
+  const first = Math.max(0, Math.min(n, Math.floor(healthScroll / HEALTH_ROW_PX) - 2));
+  const last = Math.min(n, first + Math.ceil(healthHeight / HEALTH_ROW_PX) + 4);
+  const spacer = (rows) => (rows > 0 ? `<tr class=spacer style="height:${rows * HEALTH_ROW_PX}px"><td colspan=8></td></tr>` : "");
+  let html = spacer(first);
+  for (let k = first; k < last; ++k) html += healthRow(healthRows[k]);
+  html += spacer(n - last);
   const body = $("health").tBodies[0];
   if (body.dataset.html !== html) { body.innerHTML = html; body.dataset.html = html; }
 }
+healthBox.addEventListener("scroll", () => { healthScroll = healthBox.scrollTop; renderHealth(); }, { passive: true });
+new ResizeObserver(() => { healthHeight = healthBox.clientHeight; renderHealth(); }).observe(healthBox);
 
 function addHistory(s) {
   if (s.time === null) return;
@@ -278,13 +363,14 @@ function addHistory(s) {
   }
 }
 
+// Each vehicle's last TRAIL_POINTS positions, in a ring (no allocation per state).
 function addTrails(s) {
   if (s.time === lastTime) return;
   for (const q of s.vehicles) {
     let t = trails.get(q.id);
-    if (!t) { t = []; trails.set(q.id, t); }
-    t.push([q.position[0], q.position[1]]);
-    while (t.length > (s.vehicles.length > 30 ? TRAIL_POINTS / 4 : TRAIL_POINTS)) t.shift();  // 2.5 s each above 30 vehicles
+    if (!t) { t = { x: new Float64Array(TRAIL_POINTS), y: new Float64Array(TRAIL_POINTS), head: 0, count: 0 }; trails.set(q.id, t); }
+    t.x[t.head] = q.position[0]; t.y[t.head] = q.position[1];
+    t.head = (t.head + 1) % TRAIL_POINTS; t.count = Math.min(TRAIL_POINTS, t.count + 1);
   }
 }
 
@@ -362,6 +448,7 @@ async function poll() {
 function frame(now) {
   if (pending) {
     const s = pending; pending = null;
+    readBox();
     fitView(s);
     drawArena(s);
     if (now - lastPlot > 200) { drawPlot(); lastPlot = now; }
@@ -422,7 +509,7 @@ arena.addEventListener("mousemove", (ev) => {
   const { px, py } = eventPoint(ev);
   if (Math.hypot(px - drag.px, py - drag.py) > 3) drag.moved = true;
   const w = screenToWorld(px, py); drag.x = w.x; drag.y = w.y;
-  if (dashboard.state) drawArena(dashboard.state);
+  if (dashboard.state && !pending) pending = dashboard.state;  // redrawn in the next frame
 });
 arena.addEventListener("mouseup", (ev) => {
   if (ev.button !== 0 || !drag) return;
