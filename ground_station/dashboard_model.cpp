@@ -141,25 +141,27 @@ double DashboardModel::sim_time() const {
   return sim_time_;
 }
 
-std::string DashboardModel::state_json(double wall_s) const {
+std::string DashboardModel::state_json(double wall_s, const StateParts& parts) const {
   std::lock_guard<std::mutex> lock(mutex_);
   json vehicles = json::array();
   for (const auto& v : vehicles_) {
     const auto& s = v.state;
-    vehicles.push_back({{"id", v.id},
-                        {"position", {num(s.position.x()), num(s.position.y()), num(s.position.z())}},
-                        {"velocity", {num(s.velocity.x()), num(s.velocity.y()), num(s.velocity.z())}},
-                        {"yaw", num(s.euler.z())},
-                        {"mode", to_string(v.mode)}});
+    json vehicle = {{"id", v.id},
+                    {"position", {num(s.position.x()), num(s.position.y()), num(s.position.z())}},
+                    {"yaw", num(s.euler.z())},
+                    {"mode", to_string(v.mode)}};
+    if (parts.velocity) vehicle["velocity"] = {num(s.velocity.x()), num(s.velocity.y()), num(s.velocity.z())};
+    vehicles.push_back(std::move(vehicle));
   }
   json pairs = json::array();
   for (const auto& p : metrics_.pairs) pairs.push_back({p.id_i, p.id_j, num(p.desired), num(p.error)});
   json health = json::array();
-  for (const auto& [id, h] : health_) {
-    health.push_back({{"id", id}, {"loop_period", num(h.loop_period, 1e6)}, {"state_age", num(h.state_age, 1e6)},
-                      {"neighbours_lost", h.neighbours_lost}, {"rejects", h.rejects}, {"overruns", h.overruns},
-                      {"failsafe_hold", h.failsafe_hold}, {"age", num(wall_s - h.received_wall_s, 1e3)}});
-  }
+  if (parts.health)
+    for (const auto& [id, h] : health_) {
+      health.push_back({{"id", id}, {"loop_period", num(h.loop_period, 1e6)}, {"state_age", num(h.state_age, 1e6)},
+                        {"neighbours_lost", h.neighbours_lost}, {"rejects", h.rejects}, {"overruns", h.overruns},
+                        {"failsafe_hold", h.failsafe_hold}, {"age", num(wall_s - h.received_wall_s, 1e3)}});
+    }
   json out = {{"scenario", world_.scenario},
               {"world_known", world_known_},
               {"limits", limits_json(world_.limits)},
@@ -174,7 +176,7 @@ std::string DashboardModel::state_json(double wall_s) const {
                           {"min_separation", num(metrics_.min_separation)},
                           {"min_obstacle_clearance", num(metrics_.min_obstacle_clearance)},
                           {"complete", metrics_.complete}, {"settle_tolerance", settle_tolerance_}, {"pairs", pairs}}},
-              {"health", health},
+              {"health", parts.health ? health : json(nullptr)},
               {"mission", have_mission_ ? mission_summary(mission_) : json(nullptr)},
               {"controls", {{"enabled", controls_enabled_}, {"reason", controls_reason_}}},
               {"last_event", next_seq_ - 1}};

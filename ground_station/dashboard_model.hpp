@@ -33,6 +33,15 @@ struct AgentHealth {
   double received_wall_s = 0;   // when it arrived (the model's wall clock, s)
 };
 
+// What a state's JSON carries. GET /api/state: all of it. The page's stream
+// (GET /api/stream) leaves out what the page does not draw every frame:
+// velocities (never drawn) and, in most states, the agents' health (the page
+// rebuilds its table twice a second): at 256 vehicles 55 % of the bytes.
+struct StateParts {
+  bool velocity = true;
+  bool health = true;  // false: "health": null
+};
+
 class DashboardModel {
  public:
   // settle_tolerance: m, the line drawn on the error plot (scenario run.settle_tolerance_m).
@@ -55,7 +64,7 @@ class DashboardModel {
   bool has_state() const;
   double sim_time() const;  // s, of the latest state (0 before any)
   // GET /api/state, /api/events?since=N, /api/mission, /api/history.
-  std::string state_json(double wall_s) const;
+  std::string state_json(double wall_s, const StateParts& parts = StateParts{}) const;
   std::string events_json(std::uint64_t since) const;
   std::string mission_json() const;
   std::string history_json() const;

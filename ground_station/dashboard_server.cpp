@@ -105,6 +105,9 @@ void reply(httplib::Response& res, int status, const std::string& body) {
 
 // 25 states a second to each open page: smooth motion needs >= 20.
 constexpr std::chrono::milliseconds kStreamPeriod{40};
+// The agents' health goes with every 12th streamed state (about 2 a second,
+// as often as the page rebuilds its table), the others carry "health": null.
+constexpr int kStreamHealthEvery = 12;
 // The model takes in what arrived at 50 Hz (DashboardFeed).
 constexpr std::chrono::milliseconds kFeedPeriod{20};
 // HTTP worker threads: each open page holds one (/api/stream).
@@ -139,21 +142,24 @@ void add_asset_routes(httplib::Server& server) {
 void add_read_routes(httplib::Server& server, DashboardModel& model, const std::atomic<bool>& stop) {
   server.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.state_json(wall_seconds())); });
   // Server-Sent Events: the state pushed every kStreamPeriod, so the page's
-  // rate does not depend on a request's round trip. Each open stream holds
-  // one of the server's worker threads (kWorkerThreads).
+  // rate does not depend on a request's round trip; without velocities, and
+  // with the health in every kStreamHealthEvery-th state (StateParts). Each
+  // open stream holds one of the server's worker threads (kWorkerThreads).
   server.Get("/api/stream", [&](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     // On absolute deadlines: the time spent building and writing the state
     // does not stretch the period.
     auto next = std::make_shared<Clock::time_point>(Clock::now());
-    res.set_chunked_content_provider("text/event-stream", [&, next](std::size_t, httplib::DataSink& sink) {
+    auto sent = std::make_shared<std::uint64_t>(0);
+    res.set_chunked_content_provider("text/event-stream", [&, next, sent](std::size_t, httplib::DataSink& sink) {
       if (stop.load()) {
         sink.done();
         return true;
       }
       *next = std::max(*next + kStreamPeriod, Clock::now() - kStreamPeriod);
       std::this_thread::sleep_until(*next);
-      const std::string event = "data: " + model.state_json(wall_seconds()) + "\n\n";
+      const StateParts parts{false, (*sent)++ % kStreamHealthEvery == 0};
+      const std::string event = "data: " + model.state_json(wall_seconds(), parts) + "\n\n";
       return sink.write(event.data(), event.size());  // false: the page went away
     });
   });

@@ -402,6 +402,8 @@ async function fetchEvents() {
 // the costliest part with its 6000-point history, at most 5 times a second).
 let pending = null, lastPlot = 0, frames = 0;
 function receive(s) {
+  // The stream sends the agents' health with every 12th state only.
+  if (s.health === null) s.health = dashboard.state ? dashboard.state.health : [];
   dashboard.state = s;
   tolerance = s.errors.settle_tolerance;
   if (s.time !== lastTime) rateCount++;

@@ -80,6 +80,25 @@ TEST(DashboardModel, StateCarriesVehiclesErrorsMissionAndHealth) {
   EXPECT_FALSE(json::parse(model.state_json(6.0))["connected"].get<bool>());
 }
 
+// The page's stream leaves out velocities and, in most states, the health;
+// the vehicles, errors and mission are those of the full state.
+TEST(DashboardModel, StreamedStateLeavesOutVelocityAndHealthWhenAsked) {
+  DashboardModel model(0.05);
+  model.set_mission(delta_mission(), 0.0);
+  model.on_state(12.5, 1250, true, 9.5, triangle(2.5), 1.0);
+  model.on_status(2, AgentHealth{});
+  const json full = json::parse(model.state_json(1.2));
+  const json lean = json::parse(model.state_json(1.2, StateParts{false, false}));
+  EXPECT_EQ(full["vehicles"][0]["velocity"].size(), 3u);
+  EXPECT_FALSE(lean["vehicles"][0].contains("velocity"));
+  EXPECT_EQ(full["health"].size(), 1u);
+  EXPECT_TRUE(lean["health"].is_null());
+  EXPECT_EQ(lean["vehicles"][1]["position"], full["vehicles"][1]["position"]);
+  EXPECT_EQ(lean["errors"], full["errors"]);
+  EXPECT_EQ(lean["mission"], full["mission"]);
+  EXPECT_EQ(json::parse(model.state_json(1.2, StateParts{false, true}))["health"], full["health"]);
+}
+
 TEST(DashboardModel, MissionChangesAreEventsWithTheirRevisions) {
   DashboardModel model;
   Mission m = delta_mission();
