@@ -98,7 +98,11 @@ void DashboardModel::on_state(double sim_time, std::uint64_t tick, bool lockstep
   std::map<VehicleId, Eigen::Vector3d> positions;
   for (const auto& v : vehicles) positions[v.id] = v.state.position;
   std::lock_guard<std::mutex> lock(mutex_);
-  metrics_ = compute_metrics(positions, mission_.formation, mission_.goal, mission_.obstacles);
+  FormationMetrics metrics = compute_metrics(positions, mission_.formation, mission_.goal, mission_.obstacles);
+  const bool same_pairs = std::equal(metrics.pairs.begin(), metrics.pairs.end(), metrics_.pairs.begin(), metrics_.pairs.end(),
+                                     [](const auto& a, const auto& b) { return a.id_i == b.id_i && a.id_j == b.id_j; });
+  if (!same_pairs) ++pairs_version_;
+  metrics_ = std::move(metrics);
   // A restarted simulator starts its time again: so does the history.
   if (!history_.empty() && sim_time + kTimeEpsilon_s < history_.back().t) history_.clear();
   if (history_.empty() || sim_time >= history_.back().t + kHistoryStep_s - kTimeEpsilon_s) {
@@ -153,8 +157,27 @@ std::string DashboardModel::state_json(double wall_s, const StateParts& parts) c
     if (parts.velocity) vehicle["velocity"] = {num(s.velocity.x()), num(s.velocity.y()), num(s.velocity.z())};
     vehicles.push_back(std::move(vehicle));
   }
-  json pairs = json::array();
-  for (const auto& p : metrics_.pairs) pairs.push_back({p.id_i, p.id_j, num(p.desired), num(p.error)});
+  json errors = {{"max", num(metrics_.max_error)}, {"rms", num(metrics_.rms_error)}, {"goal", num(metrics_.goal_error)},
+                 {"min_separation", num(metrics_.min_separation)},
+                 {"min_obstacle_clearance", num(metrics_.min_obstacle_clearance)},
+                 {"complete", metrics_.complete}, {"settle_tolerance", settle_tolerance_}};
+  if (!parts.pairs_sent) {
+    json pairs = json::array();
+    for (const auto& p : metrics_.pairs) pairs.push_back({p.id_i, p.id_j, num(p.desired), num(p.error)});
+    errors["pairs"] = std::move(pairs);
+  } else {
+    std::vector<json> pair_errors;
+    pair_errors.reserve(metrics_.pairs.size());
+    for (const auto& p : metrics_.pairs) pair_errors.push_back(num(p.error));
+    errors["pair_errors"] = std::move(pair_errors);
+    if (*parts.pairs_sent != pairs_version_) {
+      std::vector<VehicleId> ids;
+      ids.reserve(2 * metrics_.pairs.size());
+      for (const auto& p : metrics_.pairs) ids.insert(ids.end(), {p.id_i, p.id_j});
+      errors["pair_ids"] = ids;
+      *parts.pairs_sent = pairs_version_;
+    }
+  }
   json health = json::array();
   if (parts.health)
     for (const auto& [id, h] : health_) {
@@ -172,10 +195,7 @@ std::string DashboardModel::state_json(double wall_s, const StateParts& parts) c
               {"clock", have_state_ ? (lockstep_ ? "lockstep" : "realtime") : ""},
               {"speed", num(real_time_factor_, 1e3)},
               {"vehicles", vehicles},
-              {"errors", {{"max", num(metrics_.max_error)}, {"rms", num(metrics_.rms_error)}, {"goal", num(metrics_.goal_error)},
-                          {"min_separation", num(metrics_.min_separation)},
-                          {"min_obstacle_clearance", num(metrics_.min_obstacle_clearance)},
-                          {"complete", metrics_.complete}, {"settle_tolerance", settle_tolerance_}, {"pairs", pairs}}},
+              {"errors", std::move(errors)},
               {"health", parts.health ? health : json(nullptr)},
               {"mission", have_mission_ ? mission_summary(mission_) : json(nullptr)},
               {"controls", {{"enabled", controls_enabled_}, {"reason", controls_reason_}}},

@@ -36,10 +36,17 @@ struct AgentHealth {
 // What a state's JSON carries. GET /api/state: all of it. The page's stream
 // (GET /api/stream) leaves out what the page does not draw every frame:
 // velocities (never drawn) and, in most states, the agents' health (the page
-// rebuilds its table twice a second): at 256 vehicles 55 % of the bytes.
+// rebuilds its table twice a second); and it sends the pair errors as one
+// flat array, their ids only when they changed. At 256 vehicles that is 15 kB
+// of the full state's 89 kB.
 struct StateParts {
   bool velocity = true;
   bool health = true;  // false: "health": null
+  // null: errors.pairs [[i, j, L_ijd, L_ijd - L_ij]]. Otherwise errors.pair_errors
+  // [L_ijd - L_ij, ...] in the order of errors.pair_ids [i, j, i, j, ...], and
+  // pair_ids only when *pairs_sent differs from the model's pairs_version
+  // (then *pairs_sent is set to it): a stream sends the ids once per change.
+  std::uint64_t* pairs_sent = nullptr;
 };
 
 class DashboardModel {
@@ -95,6 +102,7 @@ class DashboardModel {
   bool have_state_ = false;
   double sim_time_ = 0, real_time_factor_ = 0, state_wall_s_ = 0;
   std::uint64_t tick_ = 0, states_seen_ = 0;
+  std::uint64_t pairs_version_ = 0;  // + 1 whenever the ids of metrics_.pairs change
   bool lockstep_ = false;
   std::deque<HistoryPoint> history_;
   std::map<VehicleId, AgentHealth> health_;

@@ -142,8 +142,9 @@ void add_asset_routes(httplib::Server& server) {
 void add_read_routes(httplib::Server& server, DashboardModel& model, const std::atomic<bool>& stop) {
   server.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) { reply(res, 200, model.state_json(wall_seconds())); });
   // Server-Sent Events: the state pushed every kStreamPeriod, so the page's
-  // rate does not depend on a request's round trip; without velocities, and
-  // with the health in every kStreamHealthEvery-th state (StateParts). Each
+  // rate does not depend on a request's round trip; without velocities, with
+  // the health in every kStreamHealthEvery-th state and the pair ids once per
+  // change (StateParts). Each
   // open stream holds one of the server's worker threads (kWorkerThreads).
   server.Get("/api/stream", [&](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
@@ -151,14 +152,17 @@ void add_read_routes(httplib::Server& server, DashboardModel& model, const std::
     // does not stretch the period.
     auto next = std::make_shared<Clock::time_point>(Clock::now());
     auto sent = std::make_shared<std::uint64_t>(0);
-    res.set_chunked_content_provider("text/event-stream", [&, next, sent](std::size_t, httplib::DataSink& sink) {
+    // The model's pairs_version starts at 0 with no pairs: the first state
+    // with pairs carries their ids.
+    auto pairs_sent = std::make_shared<std::uint64_t>(0);
+    res.set_chunked_content_provider("text/event-stream", [&, next, sent, pairs_sent](std::size_t, httplib::DataSink& sink) {
       if (stop.load()) {
         sink.done();
         return true;
       }
       *next = std::max(*next + kStreamPeriod, Clock::now() - kStreamPeriod);
       std::this_thread::sleep_until(*next);
-      const StateParts parts{false, (*sent)++ % kStreamHealthEvery == 0};
+      const StateParts parts{false, (*sent)++ % kStreamHealthEvery == 0, pairs_sent.get()};
       const std::string event = "data: " + model.state_json(wall_seconds(), parts) + "\n\n";
       return sink.write(event.data(), event.size());  // false: the page went away
     });

@@ -153,10 +153,12 @@ function drawTrails(points) {
 // one stroke per edge.
 function drawEdges(s, index) {
   for (const b of edgeBuckets) b.length = 0;
-  for (const [i, j, , err] of s.errors.pairs) {
-    const a = index.get(i), b = index.get(j);
+  const ids = s.errors.pair_ids, errors = s.errors.pair_errors;
+  if (ids.length !== 2 * errors.length) return;
+  for (let p = 0; p < errors.length; ++p) {
+    const a = index.get(ids[2 * p]), b = index.get(ids[2 * p + 1]);
     if (a === undefined || b === undefined) continue;
-    const e = Math.abs(err);
+    const e = Math.abs(errors[p]);
     const step = e <= tolerance ? 0 : 1 + Math.min(EDGE_STEPS, Math.round(EDGE_STEPS * (e - tolerance) / (0.5 - tolerance)));
     edgeBuckets[step].push(a, b);
   }
@@ -400,10 +402,16 @@ async function fetchEvents() {
 // Receiving and drawing are decoupled: states arrive at 25 Hz whatever
 // the drawing costs; each animation frame draws the newest one (the plot,
 // the costliest part with its 6000-point history, at most 5 times a second).
-let pending = null, lastPlot = 0, frames = 0;
+let pending = null, lastPlot = 0, frames = 0, statesDrawn = 0, lastDrawnTime = null;
 function receive(s) {
-  // The stream sends the agents' health with every 12th state only.
-  if (s.health === null) s.health = dashboard.state ? dashboard.state.health : [];
+  // The stream sends the agents' health with every 12th state only, and the
+  // pair errors flat, their ids when they changed (GET /api/state: pairs).
+  const last = dashboard.state;
+  if (s.health === null) s.health = last ? last.health : [];
+  const e = s.errors;
+  if (e.pairs) {
+    e.pair_ids = e.pairs.flatMap((p) => [p[0], p[1]]); e.pair_errors = e.pairs.map((p) => p[3]);
+  } else if (!e.pair_ids) e.pair_ids = last ? last.errors.pair_ids : [];
   dashboard.state = s;
   tolerance = s.errors.settle_tolerance;
   if (s.time !== lastTime) rateCount++;

@@ -97,6 +97,21 @@ TEST(DashboardModel, StreamedStateLeavesOutVelocityAndHealthWhenAsked) {
   EXPECT_EQ(lean["errors"], full["errors"]);
   EXPECT_EQ(lean["mission"], full["mission"]);
   EXPECT_EQ(json::parse(model.state_json(1.2, StateParts{false, true}))["health"], full["health"]);
+
+  // Pair errors flat, their ids with the first state of a stream and after a change only.
+  std::uint64_t pairs_sent = 0;
+  const json first = json::parse(model.state_json(1.2, StateParts{false, false, &pairs_sent}));
+  EXPECT_FALSE(first["errors"].contains("pairs"));
+  EXPECT_EQ(first["errors"]["pair_ids"], json({1, 2, 1, 3, 2, 3}));
+  ASSERT_EQ(first["errors"]["pair_errors"].size(), 3u);
+  for (std::size_t p = 0; p < 3; ++p) EXPECT_EQ(first["errors"]["pair_errors"][p], full["errors"]["pairs"][p][3]);
+  EXPECT_FALSE(json::parse(model.state_json(1.3, StateParts{false, false, &pairs_sent}))["errors"].contains("pair_ids"));
+  auto two = triangle(2.5);
+  two.pop_back();  // vehicle 3 gone: only the edge 1-2 is left
+  model.on_state(12.51, 1251, true, 9.5, two, 1.3);
+  const json after = json::parse(model.state_json(1.4, StateParts{false, false, &pairs_sent}));
+  EXPECT_EQ(after["errors"]["pair_ids"], json({1, 2}));
+  EXPECT_EQ(after["errors"]["pair_errors"].size(), 1u);
 }
 
 TEST(DashboardModel, MissionChangesAreEventsWithTheirRevisions) {
