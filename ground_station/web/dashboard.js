@@ -5,6 +5,7 @@
 
 const POLL_MS = 40;            // 25 requests/s at most
 const TRAIL_POINTS = 250;      // per vehicle: 10 s at 25 Hz
+const TRAIL_POINTS_ABOVE_30 = 62;  // 2.5 s each above 30 vehicles
 const PLOT_WINDOW_S = 120;     // simulated seconds on the error plot
 const MODE_COLOUR = { waiting: "#9aa3ad", active: "#1f6feb", failsafe: "#d1242f" };
 
@@ -21,6 +22,8 @@ const dashboard = {          // read by the browser test (tests/browser/)
   screenToWorld: (px, py) => screenToWorld(px, py),
   rate: 0,                   // states received per second (new simulated times)
   fps: 0,                    // frames drawn per second
+  drawnRate: 0,              // received states drawn per second (<= rate)
+  thinning: null,            // what the page leaves out to keep up (thinning below)
   lastMessage: "",
 };
 window.dashboard = dashboard;
@@ -36,9 +39,20 @@ let lastHealth = 0;          // when the health table was last rebuilt (ms)
 
 // ---- view: world metres <-> canvas pixels ----------------------------------
 // The arena's border box (CSS px) is read once per frame (and by the event
-// handlers): reading it per point forced a layout query for every trail point.
-let box = { left: 0, top: 0, width: 800, height: 600 };
-function readBox() { box = arena.getBoundingClientRect(); return box; }
+// handlers): reading it per point forced a layout query for every trail
+// point. Copied into plain numbers (a DOMRect's fields are getters into C++),
+// with the transform's offsets.
+const box = { left: 0, top: 0, width: 800, height: 600 };
+let offsetX = 400, offsetY = 300, scale = 40;
+function readBox() {
+  const r = arena.getBoundingClientRect();
+  box.left = r.left; box.top = r.top; box.width = r.width; box.height = r.height;
+  viewChanged();
+  return box;
+}
+function viewChanged() {
+  scale = view.scale; offsetX = box.width / 2 - view.cx * scale; offsetY = box.height / 2 + view.cy * scale;
+}
 function canvasSize(c, r) {
   const dpr = window.devicePixelRatio || 1;
   const w = Math.max(1, Math.round(r.width * dpr)), h = Math.max(1, Math.round(r.height * dpr));
@@ -46,8 +60,8 @@ function canvasSize(c, r) {
   return { w: r.width, h: r.height, dpr };
 }
 const view = dashboard.view;
-function sx(x) { return box.width / 2 + (x - view.cx) * view.scale; }
-function sy(y) { return box.height / 2 - (y - view.cy) * view.scale; }
+function sx(x) { return offsetX + x * scale; }
+function sy(y) { return offsetY - y * scale; }
 function worldToScreen(x, y) { readBox(); return { x: sx(x), y: sy(y) }; }
 function screenToWorld(px, py) {
   readBox();
@@ -73,6 +87,7 @@ function fitView(s) {
   const small = !hovering && (x1 - x0) * view.scale < box.width / 3 && (y1 - y0) * view.scale < box.height / 3;
   if (outside || small || dashboard.updates === 0) {
     view.scale = want; view.cx = (x0 + x1) / 2; view.cy = (y0 + y1) / 2;
+    viewChanged();
   }
 }
 
@@ -135,16 +150,26 @@ function drawMission(s) {
   }
 }
 
-// Trails: one path for all of them (one stroke, not one per vehicle).
-function drawTrails(points) {
+// Trails: one path for all of them (one stroke, not one per vehicle), the
+// last `points` positions of each. A point closer than `spacing` px to the
+// last one drawn is skipped (the newest never is): at 2 px nothing visible
+// changes, and a zoomed-out swarm of 256 has most of its 16 000 points there.
+function drawTrails(points, spacing) {
   actx.strokeStyle = "rgba(31,111,235,0.25)";
   actx.beginPath();
+  const min2 = spacing * spacing;
   for (const t of trails.values()) {
     const n = Math.min(t.count, points);
     if (n < 2) continue;
     let k = (t.head - n + TRAIL_POINTS) % TRAIL_POINTS;
-    actx.moveTo(sx(t.x[k]), sy(t.y[k]));
-    for (let i = 1; i < n; ++i) { k = (k + 1) % TRAIL_POINTS; actx.lineTo(sx(t.x[k]), sy(t.y[k])); }
+    let px = sx(t.x[k]), py = sy(t.y[k]);
+    actx.moveTo(px, py);
+    for (let i = 1; i < n; ++i) {
+      k = (k + 1) % TRAIL_POINTS;
+      const qx = sx(t.x[k]), qy = sy(t.y[k]);
+      if (i < n - 1 && (qx - px) * (qx - px) + (qy - py) * (qy - py) < min2) continue;
+      actx.lineTo(qx, qy); px = qx; py = qy;
+    }
   }
   actx.stroke();
 }
@@ -219,7 +244,8 @@ function drawArena(s) {
   }
   drawGrid(w, h);
   drawMission(s);
-  drawTrails(n > 30 ? TRAIL_POINTS / 4 : TRAIL_POINTS);  // 2.5 s each above 30 vehicles
+  const detail = THIN_LEVELS[thinLevel];
+  if (detail.trailSpacing) drawTrails(n > 30 ? TRAIL_POINTS_ABOVE_30 : TRAIL_POINTS, detail.trailSpacing);
   drawEdges(s, index);
   drawVehicles(s);
   if (!n) {
@@ -305,9 +331,9 @@ function updatePanels(s) {
     $("readonly").hidden = enabled;
   }
   setText("readonly", enabled ? "" : `Controls disabled: ${s.controls.reason}`);
-  // health: twice a second is enough to read
+  // health: twice a second is enough to read (less often when thinned)
   const now = performance.now();
-  if (now - lastHealth < HEALTH_MS) return;
+  if (now - lastHealth < THIN_LEVELS[thinLevel].healthMs) return;
   lastHealth = now;
   updateHealth(s);
 }
@@ -318,7 +344,6 @@ function updatePanels(s) {
 // out twice a second cost more than a frame. The heading counts the agents
 // and names those with a cell that needs a look, wherever they are scrolled.
 const HEALTH_ROW_PX = 18;     // #health td height in dashboard.css
-const HEALTH_MS = 500;        // how often the table is rebuilt
 const healthBox = $("healthbox");
 let healthScroll = 0, healthHeight = 260, healthRows = [];
 function healthRow(a) {
@@ -402,7 +427,7 @@ async function fetchEvents() {
 // Receiving and drawing are decoupled: states arrive at 25 Hz whatever
 // the drawing costs; each animation frame draws the newest one (the plot,
 // the costliest part with its 6000-point history, at most 5 times a second).
-let pending = null, lastPlot = 0, frames = 0, statesDrawn = 0, lastDrawnTime = null;
+let pending = null, lastPlot = 0, frames = 0, statesDrawn = 0, lastDrawnTime = null, lastSummary = "", lastDrawAt = 0;
 function receive(s) {
   // The stream sends the agents' health with every 12th state only, and the
   // pair errors flat, their ids when they changed (GET /api/state: pairs).
@@ -418,7 +443,12 @@ function receive(s) {
   addTrails(s);
   addHistory(s);
   lastTime = s.time;
-  pending = s;
+  // A state that shows nothing new (a paused or slow simulator) is drawn
+  // once a second only, for the ages in the panels.
+  const summary = `${s.time} ${s.connected} ${s.controls.enabled} ${s.last_event} ${s.health === (last && last.health)} ` +
+    (s.mission ? `${s.mission.revisions.formation} ${s.mission.revisions.goal} ${s.mission.revisions.obstacles}` : "");
+  if (summary !== lastSummary || performance.now() - lastDrawAt > 1000) pending = s;
+  lastSummary = summary;
   if (s.last_event > lastEvent) fetchEvents();
 }
 
@@ -427,9 +457,57 @@ function countRates() {
   if (now - rateSince < 1000) return;
   dashboard.rate = rateCount * 1000 / (now - rateSince);
   dashboard.fps = frames * 1000 / (now - rateSince);
-  $("rate").textContent = dashboard.rate.toFixed(0);
-  $("fps").textContent = dashboard.fps.toFixed(0);
-  rateCount = 0; frames = 0; rateSince = now;
+  dashboard.drawnRate = statesDrawn * 1000 / (now - rateSince);
+  setText("rate", dashboard.rate.toFixed(0));
+  setText("fps", dashboard.fps.toFixed(0));
+  adaptDetail(dashboard.rate, dashboard.drawnRate, now);
+  rateCount = 0; frames = 0; statesDrawn = 0; rateSince = now;
+}
+
+// ---- thinning: what the page leaves out when it cannot draw every state ----
+// Once a second the page compares the states it drew with the new states it
+// received (both counted by the page, so a loaded machine slows both). When
+// it drew fewer than KEEP_UP of them for BEHIND_S seconds in a row it thins
+// one level more; after `hold` seconds of keeping up it tries one level less,
+// and doubles `hold` (up to HOLD_MAX_S) when that step had to be undone
+// within `hold`. The header says what is left out whenever anything is, and
+// how many of the states it drew; `?thin=N` in the address pins level N.
+const THIN_LEVELS = [
+  { trailSpacing: 2, plotMs: 200, healthMs: 500, says: "" },
+  { trailSpacing: 8, plotMs: 500, healthMs: 1000, says: "coarser trails (a point per 8 px), plot twice and agents' table once a second" },
+  { trailSpacing: 0, plotMs: 1000, healthMs: 2000, says: "no trails, plot once a second, agents' table every 2 s" },
+];
+const KEEP_UP = 0.8, BEHIND_S = 2, HOLD_S = 10, HOLD_MAX_S = 80;
+const pinnedLevel = (() => {
+  const v = new URLSearchParams(location.search).get("thin");
+  const n = v === null ? NaN : Number(v);
+  return Number.isInteger(n) && n >= 0 && n < THIN_LEVELS.length ? n : null;
+})();
+let thinLevel = pinnedLevel === null ? 0 : pinnedLevel;
+let behindFor = 0, keptUpFor = 0, hold = HOLD_S, lastStepDown = -Infinity;
+function adaptDetail(rate, drawnRate, now) {
+  const judged = rate >= 2;  // a paused or waiting swarm sends (almost) no new states: nothing to judge
+  const behind = judged && drawnRate < KEEP_UP * rate;
+  if (pinnedLevel === null && judged) {
+    if (behind) {
+      keptUpFor = 0;
+      if (++behindFor >= BEHIND_S && thinLevel < THIN_LEVELS.length - 1) {
+        if (now - lastStepDown < hold * 1000) hold = Math.min(HOLD_MAX_S, hold * 2);
+        thinLevel++; behindFor = 0;
+      }
+    } else {
+      behindFor = 0;
+      if (++keptUpFor >= hold && thinLevel > 0) { thinLevel--; keptUpFor = 0; lastStepDown = now; }
+    }
+  }
+  const level = THIN_LEVELS[thinLevel];
+  const drew = `drew ${drawnRate.toFixed(0)} of ${rate.toFixed(0)} states/s`;
+  let text = "";
+  if (thinLevel > 0) text = `thinned to keep up${pinnedLevel !== null ? " (pinned by ?thin)" : ""}: ${level.says} (${drew})`;
+  else if (behind && pinnedLevel !== null) text = `not thinned (pinned by ?thin), behind: ${drew}`;
+  dashboard.thinning = { level: thinLevel, levels: THIN_LEVELS.length, pinned: pinnedLevel !== null, behind, text };
+  $("thinning").hidden = !text;
+  setText("thinning", text);
 }
 
 // The server pushes the state 25 times a second (GET /api/stream, Server-Sent
@@ -455,16 +533,19 @@ async function poll() {
   setTimeout(poll, Math.max(0, POLL_MS - (performance.now() - started)));
 }
 
+// One draw per animation frame, of the newest state.
 function frame(now) {
   if (pending) {
     const s = pending; pending = null;
+    lastDrawAt = now;
     readBox();
     fitView(s);
     drawArena(s);
-    if (now - lastPlot > 200) { drawPlot(); lastPlot = now; }
+    if (now - lastPlot > THIN_LEVELS[thinLevel].plotMs) { drawPlot(); lastPlot = now; }
     updatePanels(s);
     dashboard.updates++;
     frames++;
+    if (s.time !== lastDrawnTime) { statesDrawn++; lastDrawnTime = s.time; }
   }
   requestAnimationFrame(frame);
 }
