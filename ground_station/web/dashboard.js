@@ -505,7 +505,7 @@ function adaptDetail(rate, drawnRate, now) {
   let text = "";
   if (thinLevel > 0) text = `thinned to keep up${pinnedLevel !== null ? " (pinned by ?thin)" : ""}: ${level.says} (${drew})`;
   else if (behind && pinnedLevel !== null) text = `not thinned (pinned by ?thin), behind: ${drew}`;
-  dashboard.thinning = { level: thinLevel, levels: THIN_LEVELS.length, pinned: pinnedLevel !== null, behind, text };
+  dashboard.thinning = { level: thinLevel, levels: THIN_LEVELS.length, pinned: pinnedLevel !== null, behind, hold, text };
   $("thinning").hidden = !text;
   setText("thinning", text);
 }

@@ -1,4 +1,4 @@
-# Browser tier (label browser, DDS domain 104): the dashboard page in Debian's
+# Browser tier (label browser, DDS domains 104 and 107): the dashboard page in Debian's
 # chromium, headless, driven by puppeteer-core from npm (deploy/setup_browser.sh
 # installs it into ~/.cache/quadswarm/npm; the browser is /usr/bin/chromium,
 # never a download). Skipped with the reason when one of them is missing.

@@ -1,5 +1,8 @@
 // Opens the dashboard in headless chromium for SECONDS and prints what the
-// page measured: {"updates_per_s": .., "frames_per_s": .., "vehicles": ..}
+// page measured: {"updates_per_s": .., "frames_per_s": .., "vehicles": ..,
+// "drawn_per_s": new states drawn, "thinning": the seconds at each thinning
+// level, "notice": the page's last notice} (the last three null for a page
+// without thinning)
 //   node measure_page.cjs URL SECONDS [SCREENSHOT.png]
 // (deploy/measure_dashboard.sh samples the server's CPU meanwhile.)
 "use strict";
@@ -17,16 +20,21 @@ const [url, seconds, screenshot] = process.argv.slice(2);
   await page.goto(url, { waitUntil: "load" });
   await page.waitForFunction(() => window.dashboard && window.dashboard.state && window.dashboard.state.vehicles.length > 0,
                              { timeout: 60000 });
-  const rates = [], fps = [];
+  const rates = [], fps = [], drawn = [], levels = {};
+  let notice = null;
   const until = Date.now() + Number(seconds) * 1000;
   await new Promise((r) => setTimeout(r, 1500));
   while (Date.now() < until) {
     await new Promise((r) => setTimeout(r, 1000));
-    const m = await page.evaluate(() => [window.dashboard.rate, window.dashboard.fps]);
+    const m = await page.evaluate(() => [window.dashboard.rate, window.dashboard.fps, window.dashboard.drawnRate,
+                                         window.dashboard.thinning]);
     rates.push(m[0]); fps.push(m[1]);
+    if (m[2] !== undefined) drawn.push(m[2]);
+    if (m[3]) { levels[m[3].level] = (levels[m[3].level] || 0) + 1; if (m[3].text) notice = m[3].text; }
   }
   const mean = (a) => a.reduce((x, y) => x + y, 0) / Math.max(1, a.length);
   const out = { updates_per_s: mean(rates), updates_per_s_min: Math.min(...rates), frames_per_s: mean(fps),
+                drawn_per_s: drawn.length ? mean(drawn) : null, thinning: Object.keys(levels).length ? levels : null, notice,
                 vehicles: await page.evaluate(() => window.dashboard.state.vehicles.length),
                 speed: await page.evaluate(() => window.dashboard.state.speed) };
   if (screenshot) await page.screenshot({ path: screenshot });

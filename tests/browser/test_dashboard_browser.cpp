@@ -1,8 +1,10 @@
 // The dashboard in a real browser (label browser): Debian's chromium,
 // headless, driven by puppeteer-core (tests/browser/dashboard_browser.cjs)
 // against a flying swarm; what the page did is checked in the recorder's
-// files. Skipped, with the reason, when chromium, node or puppeteer-core is
-// missing (deploy/setup_browser.sh installs them). DDS domain 104.
+// files; and the page at swarm size (256 vehicles), where it must draw what
+// it receives or thin what it draws and say so. Skipped, with the reason,
+// when chromium, node or puppeteer-core is missing (deploy/setup_browser.sh
+// installs them). DDS domains 104 and 107.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -28,13 +30,24 @@ std::string find_node() {
   return "";
 }
 
-TEST(DashboardBrowser, PageShowsTheSwarmAndSteersIt) {
+// Why the browser tier cannot run here ("" when it can).
+std::string missing_browser_tools() {
   const std::string chromium = std::getenv("SWARM_CHROMIUM") ? std::getenv("SWARM_CHROMIUM") : "/usr/bin/chromium";
-  const std::string node = find_node();
-  if (!std::filesystem::exists(chromium)) GTEST_SKIP() << "no chromium at " << chromium << " (apt-get install chromium; deploy/setup.sh)";
-  if (node.empty()) GTEST_SKIP() << "no node (apt-get install nodejs npm; deploy/setup.sh)";
+  if (!std::filesystem::exists(chromium)) return "no chromium at " + chromium + " (apt-get install chromium; deploy/setup.sh)";
+  if (find_node().empty()) return "no node (apt-get install nodejs npm; deploy/setup.sh)";
   if (!std::filesystem::exists(npm_dir() + "/node_modules/puppeteer-core/package.json"))
-    GTEST_SKIP() << "no puppeteer-core in " << npm_dir() << " (deploy/setup_browser.sh installs it)";
+    return "no puppeteer-core in " + npm_dir() + " (deploy/setup_browser.sh installs it)";
+  return "";
+}
+
+// The printed JSON line of a browser script (its last line starting with '{').
+nlohmann::json script_result(const std::string& text) {
+  return nlohmann::json::parse(text.substr(text.rfind("\n{") == std::string::npos ? 0 : text.rfind("\n{") + 1));
+}
+
+TEST(DashboardBrowser, PageShowsTheSwarmAndSteersIt) {
+  if (const std::string why = missing_browser_tools(); !why.empty()) GTEST_SKIP() << why;
+  const std::string node = find_node();
 
   const std::string dir = scratch_dir("dashboard_browser");
   Swarm swarm(dir, 104, scenario("paper_delta.yaml"));
@@ -63,7 +76,7 @@ TEST(DashboardBrowser, PageShowsTheSwarmAndSteersIt) {
   const int code = browser.wait(240.0);
   const std::string text = read_text(out);
   ASSERT_EQ(code, 0) << text << "\n" << read_text(dash.log);
-  const auto result = nlohmann::json::parse(text.substr(text.rfind("\n{") == std::string::npos ? 0 : text.rfind("\n{") + 1));
+  const auto result = script_result(text);
   EXPECT_TRUE(result["failures"].empty()) << text;
   EXPECT_TRUE(std::filesystem::exists(shot));
   EXPECT_GT(std::filesystem::file_size(shot), 10000u);
@@ -84,6 +97,39 @@ TEST(DashboardBrowser, PageShowsTheSwarmAndSteersIt) {
   const std::string mission_csv = read_text(run + "/mission.csv");
   EXPECT_NE(mission_csv.find(",goal,2,"), std::string::npos) << mission_csv;
   EXPECT_NE(mission_csv.find(",0.4,"), std::string::npos) << "the page's obstacle is not in mission.csv:\n" << mission_csv;
+  dash.process->signal(SIGINT);
+  EXPECT_EQ(dash.process->wait(10.0), 0) << read_text(dash.log);
+}
+
+// 256 vehicles in realtime (tests/browser/grid_256.yaml, written by
+// bench/make_grid_scenarios.py --counts 256; agents in two processes of 128):
+// the page draws all of them and draws what it receives, or thins and says
+// so; throttled 20x it thins and says so; keeping up again it thins less
+// (tests/browser/dashboard_scale.cjs). Every check is on the page's own
+// counters, so a loaded machine moves the figures, not the verdict. About 90 s.
+TEST(DashboardBrowser, KeepsUpAtSwarmSizeOrSaysItThins) {
+  if (const std::string why = missing_browser_tools(); !why.empty()) GTEST_SKIP() << why;
+  const std::string dir = scratch_dir("dashboard_scale");
+  const int domain = 107;
+  Swarm swarm(dir, domain, source_dir() + "/tests/browser/grid_256.yaml");
+  Dashboard dash(dir, domain);
+  ASSERT_GT(dash.port, 0) << read_text(dash.log);
+  swarm.start_sim({"--clock", "realtime", "--duration", "3000"});
+  for (const char* ids : {"1-128", "129-256"})
+    swarm.agents.push_back(std::make_unique<Process>(
+        std::vector<std::string>{exe("agents/agent"), swarm.scenario_path, "--ids", ids, "--domain", std::to_string(domain)},
+        dir + "/agents_" + ids + ".log"));
+
+  const std::string out = dir + "/browser.out";
+  // Above normal work where permitted, as the test above: what is tested is
+  // the page's judgement of its own rate, not how a starved browser copes.
+  Process browser({"/usr/bin/nice", "-n", "-10", find_node(), source_dir() + "/tests/browser/dashboard_scale.cjs", dash.url(), "256"}, out);
+  const int code = browser.wait(400.0);
+  const std::string text = read_text(out);
+  ASSERT_EQ(code, 0) << text << "\n" << read_text(dash.log);
+  const auto result = script_result(text);
+  EXPECT_TRUE(result["failures"].empty()) << text;
+  std::cout << "page at 256 vehicles: drew " << result["drawn_share"] << " of the new states it received\n";
   dash.process->signal(SIGINT);
   EXPECT_EQ(dash.process->wait(10.0), 0) << read_text(dash.log);
 }
