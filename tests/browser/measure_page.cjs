@@ -29,7 +29,7 @@ const [url, seconds, screenshot] = process.argv.slice(2);
     const m = await page.evaluate(() => [window.dashboard.rate, window.dashboard.fps, window.dashboard.drawnRate,
                                          window.dashboard.thinning]);
     rates.push(m[0]); fps.push(m[1]);
-    if (m[2] !== undefined) drawn.push(m[2]);
+    if (m[2] !== null && m[2] !== undefined) drawn.push(m[2]);  // undefined (null once serialised): a page without thinning
     if (m[3]) { levels[m[3].level] = (levels[m[3].level] || 0) + 1; if (m[3].text) notice = m[3].text; }
   }
   const mean = (a) => a.reduce((x, y) => x + y, 0) / Math.max(1, a.length);
