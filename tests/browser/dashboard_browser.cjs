@@ -8,9 +8,7 @@
 // the page appears in GET /api/mission; saves a screenshot. Prints one JSON
 // line of results; exit 0 when every check held, 1 otherwise (each failure named).
 "use strict";
-const path = require("path");
-const npmDir = process.env.SWARM_NPM_DIR || path.join(process.env.HOME || "/root", ".cache/quadswarm/npm");
-const puppeteer = require(path.join(npmDir, "node_modules", "puppeteer-core"));
+const { launchChromium, reportAndExit } = require("./browser_common.cjs");
 
 const [url, screenshot] = process.argv.slice(2);
 const failures = [], consoleErrors = [], result = {};
@@ -91,13 +89,7 @@ async function freeSpot(page, clearance, avoidSegment) {
 }
 
 (async () => {
-  const browser = await puppeteer.launch({
-    executablePath: process.env.SWARM_CHROMIUM || "/usr/bin/chromium",
-    headless: true,
-    timeout: 120000,  // the launch: beside a CPU hog and other tests chromium took over 30 s to start
-    args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run", "--window-size=1400,900"],
-    defaultViewport: { width: 1400, height: 900 },
-  });
+  const browser = await launchChromium();
   try {
     const page = await browser.newPage();
     // The one 400 the test provokes (the refused obstacle) is logged by the
@@ -193,8 +185,5 @@ async function freeSpot(page, clearance, avoidSegment) {
   } finally {
     await browser.close();
   }
-  if (consoleErrors.length) failures.push(`console errors: ${consoleErrors.join(" | ")}`);
-  result.failures = failures;
-  console.log(JSON.stringify(result));
-  process.exit(failures.length ? 1 : 0);
+  reportAndExit(result, failures, consoleErrors);
 })();

@@ -19,9 +19,7 @@
 // Prints one JSON line of results (the samples included); exit 0 when every
 // check held, 1 otherwise (each failure named).
 "use strict";
-const path = require("path");
-const npmDir = process.env.SWARM_NPM_DIR || path.join(process.env.HOME || "/root", ".cache/quadswarm/npm");
-const puppeteer = require(path.join(npmDir, "node_modules", "puppeteer-core"));
+const { launchChromium, reportAndExit } = require("./browser_common.cjs");
 
 const [url, vehiclesArg] = process.argv.slice(2);
 const vehicles = Number(vehiclesArg);
@@ -73,13 +71,7 @@ function checkNotice(list, phase) {
 }
 
 (async () => {
-  const browser = await puppeteer.launch({
-    executablePath: process.env.SWARM_CHROMIUM || "/usr/bin/chromium",
-    headless: true,
-    timeout: 120000,  // beside a CPU hog chromium took over 30 s to start
-    args: ["--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--no-first-run", "--window-size=1400,900"],
-    defaultViewport: { width: 1400, height: 900 },
-  });
+  const browser = await launchChromium();
   try {
     const page = await browser.newPage();
     page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(`${m.text()} (${(m.location() && m.location().url) || ""})`); });
@@ -141,8 +133,5 @@ function checkNotice(list, phase) {
   } finally {
     await browser.close();
   }
-  if (consoleErrors.length) failures.push(`console errors: ${consoleErrors.join(" | ")}`);
-  result.failures = failures;
-  console.log(JSON.stringify(result));
-  process.exit(failures.length ? 1 : 0);
+  reportAndExit(result, failures, consoleErrors);
 })();
