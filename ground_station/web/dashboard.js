@@ -427,6 +427,8 @@ async function fetchEvents() {
 // Receiving and drawing are decoupled: states arrive at 25 Hz whatever
 // the drawing costs; each animation frame draws the newest one (the plot,
 // the costliest part with its 6000-point history, at most 5 times a second).
+const PANELS_MS = 200;
+let lastPanels = 0;
 let pending = null, lastPlot = 0, frames = 0, statesDrawn = 0, lastDrawnTime = null, lastSummary = "", lastDrawAt = 0;
 function receive(s) {
   // The stream sends the agents' health with every 12th state only, and the
@@ -501,7 +503,8 @@ function adaptDetail(rate, drawnRate, now) {
     }
   }
   const level = THIN_LEVELS[thinLevel];
-  const drew = `drew ${drawnRate.toFixed(0)} of ${rate.toFixed(0)} states/s`;
+  // (a state received at the end of one second may be drawn in the next)
+  const drew = `drew ${Math.min(drawnRate, rate).toFixed(0)} of ${rate.toFixed(0)} states/s`;
   let text = "";
   if (thinLevel > 0) text = `thinned to keep up${pinnedLevel !== null ? " (pinned by ?thin)" : ""}: ${level.says} (${drew})`;
   else if (behind && pinnedLevel !== null) text = `not thinned (pinned by ?thin), behind: ${drew}`;
@@ -542,7 +545,9 @@ function frame(now) {
     fitView(s);
     drawArena(s);
     if (now - lastPlot > THIN_LEVELS[thinLevel].plotMs) { drawPlot(); lastPlot = now; }
-    updatePanels(s);
+    // The texts at most 5 times a second: a frame that changes the canvas
+    // only needs no paint of the page's other tiles.
+    if (now - lastPanels >= PANELS_MS) { updatePanels(s); lastPanels = now; }
     dashboard.updates++;
     frames++;
     if (s.time !== lastDrawnTime) { statesDrawn++; lastDrawnTime = s.time; }
