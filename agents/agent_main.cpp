@@ -57,7 +57,8 @@ int agent_main(int argc, char** argv, const LawFactory& make_law, const std::str
       throw swarm::process::UsageError(problem);
     // Before the participant: its threads inherit the policy and the affinity.
     if (const auto applied = swarm::process::apply_realtime(realtime); !applied.empty()) spdlog::info("real-time: {}", applied);
-    const auto dds_options = swarm::process::participant_options(common, name);
+    auto dds_options = swarm::process::participant_options(common, name);
+    dds_options.role = swarm::dds::DiscoveryRole::kLeaf;  // finds sim_world and the stations, never another agent
     auto& stop = swarm::process::install_stop_handlers();
     swarm::AgentNode node(scenario, options, dds_options, make_law ? make_law(scenario) : nullptr);
     return node.run(stop);

@@ -4,8 +4,15 @@
 #include <netdb.h>
 #include <netinet/in.h>
 
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -27,17 +34,16 @@ using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 
-// Participant ids a loopback participant announces itself to. Unicast
-// discovery needs a port per possible peer (7400 + 250 d + 10 + 2 id); 120
-// covers a 100-vehicle swarm with one agent process each plus the simulator
-// and ground stations.
+// Participant ids a kOpen loopback participant announces itself to: every
+// id of the host's range (7400 + 250 d + 10 + 2 id; id 120 is the next
+// domain's multicast port).
 constexpr std::uint32_t kLoopbackPeerRange = 120;
-// The same for --peers on the LAN: Fast DDS' default (4) reaches only the
-// first four processes of a peer host, and two hosts' fifth processes never
-// met (deploy_netns_peers_crowded_hosts). 32 per host; beyond that, or to cut
-// the cost (every process announces to 32 ports of every peer every 3 s), use
-// the Discovery Server.
+// The same for a kOpen participant's --peers on the LAN: Fast DDS' default (4)
+// reaches only the first four processes of a peer host, and two hosts' fifth
+// processes never met (deploy_netns_peers_crowded_hosts). 32 per host.
 constexpr std::uint32_t kLanPeerRange = 32;
+// The RTPS multicast group of simple discovery (Fast DDS' default).
+constexpr const char* kDiscoveryMulticastGroup = "239.255.0.1";
 
 void load_profiles_once() {
   static std::once_flag once;
@@ -67,7 +73,99 @@ void pin_representation(fdds::DataRepresentationQosPolicy& policy) {
   policy.m_value.assign(1, fdds::XCDR_DATA_REPRESENTATION);
 }
 
+// The well-known ports (RTPS 2.2, 9.6.1.1, Fast DDS' defaults) of participant
+// `id` on domain `domain`: metatraffic (discovery) and user data unicast.
+std::uint16_t metatraffic_unicast_port(const fdds::DomainParticipantQos& qos, int domain, int id) {
+  return static_cast<std::uint16_t>(qos.wire_protocol().port.getUnicastPort(static_cast<std::uint32_t>(domain),
+                                                                           static_cast<std::uint32_t>(id)));
+}
+std::uint16_t user_unicast_port(const fdds::DomainParticipantQos& qos, int domain, int id) {
+  const auto& port = qos.wire_protocol().port;
+  return static_cast<std::uint16_t>(port.portBase + port.domainIDGain * static_cast<std::uint32_t>(domain) +
+                                    port.offsetd3 + port.participantIDGain * static_cast<std::uint32_t>(id));
+}
+
+// The ids a participant of `role` may take, in the order it tries them.
+std::vector<int> candidate_ids(DiscoveryRole role) {
+  std::vector<int> ids;
+  switch (role) {
+    case DiscoveryRole::kSimWorld: ids = {kSimWorldParticipantId}; break;
+    case DiscoveryRole::kStation:
+      for (int id = kFirstStationParticipantId; id <= kLastStationParticipantId; ++id) ids.push_back(id);
+      break;
+    case DiscoveryRole::kLeaf: {
+      // From an offset of the process id on, wrapping: agent processes
+      // started at once mostly try different ids instead of all racing for 0.
+      const int first = static_cast<int>(::getpid() % (kLastLeafParticipantId + 1));
+      for (int k = 0; k <= kLastLeafParticipantId; ++k) ids.push_back((first + k) % (kLastLeafParticipantId + 1));
+      break;
+    }
+    case DiscoveryRole::kOpen: break;
+  }
+  return ids;
+}
+
+// True if a UDP socket could bind address:port now (no SO_REUSEADDR, as
+// Fast DDS binds unicast ports).
+bool udp_port_free(const std::string& address, std::uint16_t port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return true;  // cannot tell: let the participant try
+  sockaddr_in where{};
+  where.sin_family = AF_INET;
+  where.sin_port = htons(port);
+  ::inet_pton(AF_INET, address.c_str(), &where.sin_addr);
+  const bool free = ::bind(fd, reinterpret_cast<sockaddr*>(&where), sizeof where) == 0;
+  ::close(fd);
+  return free;
+}
+
+// The local ports of this process's IPv4 UDP sockets (its /proc/self/fd
+// sockets looked up in /proc/self/net/udp); nullopt where /proc cannot tell.
+// Fast DDS moves a port it cannot bind to another one without saying so;
+// this is how a participant learns which ports it really has.
+std::optional<std::set<std::uint16_t>> udp_ports_of_this_process() {
+  std::set<std::string> inodes;
+  std::error_code error;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd", error)) {
+    const std::string target = std::filesystem::read_symlink(fd.path(), error).string();
+    if (target.rfind("socket:[", 0) == 0) inodes.insert(target.substr(8, target.size() - 9));
+  }
+  std::ifstream table("/proc/self/net/udp");
+  if (error || !table) return std::nullopt;
+  std::set<std::uint16_t> ports;
+  std::string line;
+  std::getline(table, line);  // header
+  while (std::getline(table, line)) {
+    // "sl local_address rem_address st tx_queue:rx_queue tr:tm->when retrnsmt uid timeout inode ..."
+    std::istringstream fields(line);
+    std::string slot, local, remote, state, queues, timer, retransmits, uid, timeout, inode;
+    if (!(fields >> slot >> local >> remote >> state >> queues >> timer >> retransmits >> uid >> timeout >> inode)) continue;
+    const auto colon = local.find(':');
+    if (colon == std::string::npos || !inodes.count(inode)) continue;
+    ports.insert(static_cast<std::uint16_t>(std::stoul(local.substr(colon + 1), nullptr, 16)));
+  }
+  return ports;
+}
+
 }  // namespace
+
+DiscoveryRole parse_discovery_role(const std::string& text) {
+  if (text == "open") return DiscoveryRole::kOpen;
+  if (text == "sim_world") return DiscoveryRole::kSimWorld;
+  if (text == "station") return DiscoveryRole::kStation;
+  if (text == "leaf") return DiscoveryRole::kLeaf;
+  throw std::invalid_argument("unknown discovery role '" + text + "' (use open, sim_world, station or leaf)");
+}
+
+std::string to_string(DiscoveryRole role) {
+  switch (role) {
+    case DiscoveryRole::kOpen: return "open";
+    case DiscoveryRole::kSimWorld: return "sim_world";
+    case DiscoveryRole::kStation: return "station";
+    case DiscoveryRole::kLeaf: return "leaf";
+  }
+  return "?";
+}
 
 Transport parse_transport(const std::string& t) {
   if (t == "local") return Transport::kLocal;
@@ -152,9 +250,24 @@ class Participant::Directory : public fdds::DomainParticipantListener {
     return it->second;
   }
 
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status != eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    discovered_[fdds::InstanceHandle_t(info.info.m_guid)] = info.info.m_participantName.to_string();
+  }
+
+  std::vector<std::string> discovered() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::string> names;
+    for (const auto& [guid, name] : discovered_) names.push_back(name);
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
  private:
   mutable std::mutex mutex_;
   std::map<fdds::InstanceHandle_t, std::vector<std::string>> partitions_;
+  std::map<fdds::InstanceHandle_t, std::string> discovered_;  // by GUID: a restarted process counts again
 };
 
 namespace {
@@ -166,16 +279,34 @@ Transport effective_transport(const ParticipantOptions& options) {
   return options.transport;
 }
 
+// kOpen, or a Discovery Server client (the server decides whom it meets).
+bool open_discovery(const ParticipantOptions& options) {
+  return options.role == DiscoveryRole::kOpen || !options.discovery_servers.empty();
+}
+
+// The discovery ports of the hubs (the simulator and the stations) at `address`.
+void add_hub_peers(eprosima::fastrtps::rtps::BuiltinAttributes& builtin, const fdds::DomainParticipantQos& qos,
+                   const std::string& address, int domain) {
+  for (int id = kFirstStationParticipantId; id <= kSimWorldParticipantId; ++id)
+    builtin.initialPeersList.push_back(udp_locator(address, metatraffic_unicast_port(qos, domain, id)));
+}
+
 // The UDP transport and where discovery looks: loopback only unless kLan,
-// plus the given peers.
+// plus the given peers. kOpen announces to every id of the host (and of each
+// peer host); the other roles to the hubs' ids only.
 void configure_udp(fdds::DomainParticipantQos& qos, UDPv4TransportDescriptor& udp, Transport mode,
                    const ParticipantOptions& options) {
   auto& builtin = qos.wire_protocol().builtin;
+  const bool open = open_discovery(options);
   if (mode != Transport::kLan) {
     // Loopback only, unicast discovery: nothing leaves 127.0.0.1.
     udp.interfaceWhiteList.push_back("127.0.0.1");
-    udp.maxInitialPeersRange = kLoopbackPeerRange;
-    builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
+    if (open) {
+      udp.maxInitialPeersRange = kLoopbackPeerRange;
+      builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
+    } else {
+      add_hub_peers(builtin, qos, "127.0.0.1", options.domain_id);
+    }
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator("127.0.0.1"));
     qos.wire_protocol().default_unicast_locator_list.push_back(udp_locator("127.0.0.1"));
     // A participant that joins a running swarm (a restarted agent, ground
@@ -184,15 +315,28 @@ void configure_udp(fdds::DomainParticipantQos& qos, UDPv4TransportDescriptor& ud
     // next periodic announcement: with Fast DDS' default period of 3 s a new
     // participant took 0.02 - 4.4 s to discover a running paper_delta
     // sim_world (12 joins); at 0.5 s every join took <= 0.47 s.
-    // Cost: N participants send N x (120 + N) SPDP datagrams per period on
-    // 127.0.0.1; 30 idle agent processes used ~0.09 core more than at 3 s.
+    // Cost: a leaf sends 5 SPDP datagrams per period (the hubs' ports), a hub
+    // 5 + one per participant it knows (docs/deployment.md, "Discovery").
     builtin.discovery_config.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 500000000);
   }
-  if (mode == Transport::kLan && !options.peers.empty()) udp.maxInitialPeersRange = kLanPeerRange;
+  if (mode == Transport::kLan && open && !options.peers.empty()) udp.maxInitialPeersRange = kLanPeerRange;
   for (const auto& peer : options.peers) {
     const std::string address = resolve_ipv4(peer);
     if (address.empty()) throw DdsError("peer '" + peer + "' is neither an IPv4 address nor a resolvable host name");
-    builtin.initialPeersList.push_back(udp_locator(address));
+    if (open) builtin.initialPeersList.push_back(udp_locator(address));
+    else add_hub_peers(builtin, qos, address, options.domain_id);
+  }
+  if (mode == Transport::kLan && !open) {
+    // Simple discovery on the LAN without multicast reaching everyone. A
+    // leaf listens on unicast only (an explicit metatraffic locator: no
+    // multicast one is added) and, without peers, announces to the group:
+    // only the hubs (and kOpen participants) listen there, and they answer
+    // by unicast. A hub keeps multicast, so hubs of several hosts meet.
+    Locator_t group = udp_locator(kDiscoveryMulticastGroup);
+    group.port = static_cast<std::uint32_t>(qos.wire_protocol().port.getMulticastPort(static_cast<std::uint32_t>(options.domain_id)));
+    if (options.role == DiscoveryRole::kLeaf) builtin.metatrafficUnicastLocatorList.push_back(udp_locator("0.0.0.0"));
+    const bool hub = options.role != DiscoveryRole::kLeaf;
+    if (hub ? !options.peers.empty() : options.peers.empty()) builtin.initialPeersList.push_back(group);
   }
 }
 
@@ -260,22 +404,88 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   const Transport mode = effective_transport(options_);
   const fdds::DomainParticipantQos qos = participant_qos(options_, mode);
   directory_ = std::make_unique<Directory>();
-  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
-      static_cast<fdds::DomainId_t>(options_.domain_id), qos, directory_.get(), fdds::StatusMask::none());
-  if (!participant_)
-    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
-                   (options_.security_dir.empty() ? "" : " with the credentials of " + options_.security_dir +
-                                                             " (Fast DDS' security log above)"));
+  if (open_discovery(options_)) {
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+        static_cast<fdds::DomainId_t>(options_.domain_id), qos, directory_.get(), fdds::StatusMask::none());
+    if (!participant_) throw DdsError(creation_failure());
+  } else {
+    create_with_pinned_ports(qos);
+  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
-  spdlog::debug("dds: participant '{}' on domain {} via {}{}{}", options_.name, options_.domain_id, to_string(mode),
+  spdlog::debug("dds: participant '{}' on domain {} via {}, discovery {}{}{}{}", options_.name, options_.domain_id,
+                to_string(mode), to_string(options_.role),
+                participant_id_ >= 0 ? " as id " + std::to_string(participant_id_) : "",
                 options_.discovery_servers.empty() ? "" : " (discovery server client)",
                 options_.faults.enabled() ? " with faults " + options_.faults.to_string() : "");
 }
 
+std::string Participant::creation_failure() const {
+  return "cannot create a DDS participant on domain " + std::to_string(options_.domain_id) +
+         (options_.security_dir.empty() ? "" : " with the credentials of " + options_.security_dir +
+                                                   " (Fast DDS' security log above)");
+}
+
+// Tries the role's ids in order: one whose two ports are free now, created
+// without Fast DDS' silent move to other ports (mutation_tries 0), and kept
+// if this process then holds exactly those ports. Another process may take
+// a port between the check and the bind: the next id is tried then.
+void Participant::create_with_pinned_ports(const fdds::DomainParticipantQos& base) {
+  const std::string address = effective_transport(options_) == Transport::kLan ? "0.0.0.0" : "127.0.0.1";
+  const int domain = options_.domain_id;
+  int refused = 0;  // create_participant returned nothing: an id this process already uses, or worse
+  for (const int id : candidate_ids(options_.role)) {
+    const std::uint16_t meta = metatraffic_unicast_port(base, domain, id), user = user_unicast_port(base, domain, id);
+    if (!udp_port_free(address, meta) || !udp_port_free(address, user)) continue;
+    fdds::DomainParticipantQos qos = base;
+    qos.wire_protocol().participant_id = id;
+    qos.wire_protocol().builtin.mutation_tries = 0;
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, directory_.get(),
+                                               fdds::StatusMask::none());
+    if (!participant_) {
+      if (++refused == 3) throw DdsError(creation_failure());
+      continue;
+    }
+    const auto ports = udp_ports_of_this_process();
+    if (!ports || (ports->count(meta) && ports->count(user))) {
+      participant_id_ = id;
+      return;
+    }
+    factory->delete_participant(participant_);
+    participant_ = nullptr;
+  }
+  const std::string ports = std::to_string(metatraffic_unicast_port(base, domain, kSimWorldParticipantId));
+  switch (options_.role) {
+    case DiscoveryRole::kSimWorld:
+      throw DdsError("DDS participant id " + std::to_string(kSimWorldParticipantId) + " (the simulator's, UDP port " + ports +
+                     ") of domain " + std::to_string(domain) +
+                     " is taken on this host: another sim_world on this domain? (give this swarm another --domain)");
+    case DiscoveryRole::kStation:
+      throw DdsError("DDS participant ids " + std::to_string(kFirstStationParticipantId) + "-" +
+                     std::to_string(kLastStationParticipantId) + " (recorders and dashboards) of domain " +
+                     std::to_string(domain) + " are all taken on this host: at most " +
+                     std::to_string(kLastStationParticipantId - kFirstStationParticipantId + 1) +
+                     " ground stations per host and domain");
+    default:
+      throw DdsError("no free DDS participant id 0-" + std::to_string(kLastLeafParticipantId) + " of domain " +
+                     std::to_string(domain) + " on this host: at most " + std::to_string(kLastLeafParticipantId + 1) +
+                     " agent processes and clients per host and domain; put more on another host, or several "
+                     "vehicles in one process (--ids, --agents-per-process; docs/deployment.md)");
+  }
+}
+
+std::vector<std::string> Participant::discovered_participants() const { return directory_->discovered(); }
+
 Participant::~Participant() {
   if (!participant_) return;
+  const auto discovered = directory_->discovered();
+  std::string names;
+  for (const auto& name : discovered) names += (names.empty() ? "" : ", ") + name;
+  spdlog::info("dds: '{}'{} discovered {} participant{}{}{}", options_.name,
+               participant_id_ >= 0 ? " (id " + std::to_string(participant_id_) + ")" : "", discovered.size(),
+               discovered.size() == 1 ? "" : "s", discovered.empty() ? "" : ": ", names);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -60,11 +61,40 @@ std::pair<std::string, std::uint16_t> parse_server_address(const std::string& te
 std::string resolve_ipv4(const std::string& name);
 std::string to_string(Transport transport);
 
+// Whom a participant announces itself to in simple discovery (no Discovery
+// Server), and which RTPS participant id (participantID: its ports,
+// 7400 + 250 d + 10 + 2 id and + 11 + 2 id, docs/deployment.md) it takes.
+// The swarm is a star: agents talk to the simulator and to the ground
+// stations only. Hubs pin their ids, leaves announce to those ids only, and
+// simple discovery does not relay, so no leaf ever learns of another: the
+// discovery traffic grows with the number of processes, not its square.
+enum class DiscoveryRole {
+  kOpen,      // announces to every id 0..119 of the host (and the LAN's multicast group): finds
+              // and is found by everyone. DDS tools, tests, benches; any id.
+  kSimWorld,  // the simulator: id kSimWorldParticipantId
+  kStation,   // a recorder or dashboard: the first free id of kStationParticipantIds
+  kLeaf,      // an agent process or a one-shot client: an id 0..kLastLeafParticipantId, announces
+              // to the hubs' ids only (on 127.0.0.1, on each --peers host, or to the multicast
+              // group without listening to it)
+};
+// Fixed ids, the top of the per-host range (id 120 would be the next domain's
+// multicast port): auto-numbered participants of other programs start at 0
+// and reach these only when 115 others run on the host.
+constexpr int kSimWorldParticipantId = 119;
+constexpr int kFirstStationParticipantId = 115;  // 115..118: up to four recorders / dashboards per host
+constexpr int kLastStationParticipantId = 118;
+constexpr int kLastLeafParticipantId = 114;      // leaves: 0..114, at most 115 per host and domain
+DiscoveryRole parse_discovery_role(const std::string& text);  // "open" | "sim_world" | "station" | "leaf"
+std::string to_string(DiscoveryRole role);
+
 struct ParticipantOptions {
   int domain_id = 0;               // 0..232 (UDP port formula limit)
   std::string name = "swarm";      // participant name, shown by DDS tools
   Transport transport = Transport::kLocal;
-  std::vector<std::string> peers;  // kLan: extra unicast initial peers (IPv4 addresses or host names)
+  DiscoveryRole role = DiscoveryRole::kOpen;  // ignored with discovery_servers
+  // kLan: unicast initial peers (IPv4 addresses or host names): a kOpen
+  // participant announces to ids 0..31 of each, the other roles to the hubs' ids.
+  std::vector<std::string> peers;
   // kLan: Fast DDS Discovery Server client of these servers ("IPv4:PORT"; the
   // i-th entry is server id i, as `fastdds discovery -i i` announces it)
   // instead of multicast simple discovery.
@@ -131,6 +161,14 @@ class Participant {
   void delete_reader(fdds::DataReader* reader);
 
   const ParticipantOptions& options() const { return options_; }
+  // The RTPS participant id this participant's ports belong to (-1: not
+  // checked: kOpen, or a Discovery Server client).
+  int participant_id() const { return participant_id_; }
+  // The names of the remote participants discovered so far (every one
+  // counted once, also those gone since), from the participant's own
+  // discovery callbacks. The destructor logs them (info level): "dds:
+  // 'agent-3' (id 0) discovered 2 participants: ground_station, sim_world".
+  std::vector<std::string> discovered_participants() const;
   bool secured() const { return !options_.security_dir.empty(); }
   fdds::DomainParticipant* raw() { return participant_; }
   // The publishers of the partitions writers were created in (tests change their QoS).
@@ -143,13 +181,17 @@ class Participant {
 
  private:
   static ReturnCode ReturnOk();
+  std::string creation_failure() const;
   fdds::Topic* create_topic_locked(const std::string& name, const std::string& type_name);
 
-  class Directory;  // participant listener: remote writers' partitions
+  class Directory;  // participant listener: remote writers' partitions, discovered participants
+  // Creates participant_ for a role other than kOpen, on a verified id (throws DdsError).
+  void create_with_pinned_ports(const fdds::DomainParticipantQos& qos);
   fdds::Publisher* publisher_for(const std::vector<std::string>& partitions);  // {}: the default one
   fdds::Subscriber* subscriber_for(const std::string& partition);
 
   ParticipantOptions options_;
+  int participant_id_ = -1;
   std::unique_ptr<Directory> directory_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;

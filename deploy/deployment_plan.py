@@ -18,6 +18,9 @@ Deployment file (YAML; deploy/deployments/*.yaml are examples):
         agents_per_process: 2       # optional, default 1
         peers: [10.0.0.1]           # optional, this host's own extra unicast peers
 
+discovery: peers without a global peers list announces to the hosts that run
+sim_world or ground_station (every process talks to those only).
+
 Usage: deployment_plan.py FILE SCENARIO --print-plan
        deployment_plan.py FILE SCENARIO --host NAME
 Exit 2 with one line naming the problem if the file is invalid.
@@ -147,7 +150,10 @@ def load(path, scenario):
         die(f"{path}: vehicles {','.join(map(str, missing))} of the scenario are on no host")
     global_peers = [ipv4(p, f"{path}: peers") for p in (doc.get("peers") or [])]
     if discovery == "peers" and not global_peers:
-        global_peers = [s["address"] for s in hosts.values()]
+        # Agents announce themselves to the hubs' participant ids only
+        # (dds/participant.hpp DiscoveryRole): the simulator's and the
+        # ground station's hosts are all they need to know.
+        global_peers = [s["address"] for s in hosts.values() if "sim_world" in s["run"] or "ground_station" in s["run"]]
     return {"domain": domain, "discovery": discovery, "server": server, "hosts": hosts, "peers": global_peers}
 
 

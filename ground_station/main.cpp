@@ -241,7 +241,11 @@ int main(int argc, char** argv) {
   return swarm::process::run_guarded([&] {
     // Before the participant: its threads inherit the policy and the affinity.
     if (const auto applied = swarm::process::apply_realtime(realtime); !applied.empty()) spdlog::info("real-time: {}", applied);
-    const auto dds = swarm::process::participant_options(common, "ground_station");
+    auto dds = swarm::process::participant_options(common, "ground_station");
+    // The recorder and the dashboard read every agent's status: hubs. The
+    // console and one-shot injections need only sim_world.
+    dds.role = record.app->parsed() || serve.app->parsed() ? swarm::dds::DiscoveryRole::kStation
+                                                           : swarm::dds::DiscoveryRole::kLeaf;
     if (record.app->parsed()) return run_record(record, dds);
     if (console->parsed()) return run_console(dds, wait_s);
     if (serve.app->parsed()) return run_serve(serve, dds);

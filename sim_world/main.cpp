@@ -93,7 +93,8 @@ int main(int argc, char** argv) {
     const swarm::Scenario scenario = swarm::process::load_scenario_for_dds(scenario_path);
     // Before the participant: its threads inherit the policy and the affinity.
     if (const auto applied = swarm::process::apply_realtime(realtime); !applied.empty()) spdlog::info("real-time: {}", applied);
-    const auto dds_options = swarm::process::participant_options(common, "sim_world");
+    auto dds_options = swarm::process::participant_options(common, "sim_world");
+    dds_options.role = swarm::dds::DiscoveryRole::kSimWorld;  // the hub every agent announces itself to
     auto& stop = swarm::process::install_stop_handlers();
     swarm::SimWorldNode node(scenario, options, dds_options);
     return code(node.run(stop) ? ExitCode::kOk : ExitCode::kInterrupted);
