@@ -93,7 +93,8 @@ std::vector<int> candidate_ids(DiscoveryRole role) {
     case DiscoveryRole::kStation:
       for (int id = kFirstStationParticipantId; id <= kLastStationParticipantId; ++id) ids.push_back(id);
       break;
-    case DiscoveryRole::kLeaf: {
+    case DiscoveryRole::kLeaf:
+    case DiscoveryRole::kClient: {
       // From an offset of the process id on, wrapping: agent processes
       // started at once mostly try different ids instead of all racing for 0.
       const int first = static_cast<int>(::getpid() % (kLastLeafParticipantId + 1));
@@ -154,7 +155,8 @@ DiscoveryRole parse_discovery_role(const std::string& text) {
   if (text == "sim_world") return DiscoveryRole::kSimWorld;
   if (text == "station") return DiscoveryRole::kStation;
   if (text == "leaf") return DiscoveryRole::kLeaf;
-  throw std::invalid_argument("unknown discovery role '" + text + "' (use open, sim_world, station or leaf)");
+  if (text == "client") return DiscoveryRole::kClient;
+  throw std::invalid_argument("unknown discovery role '" + text + "' (use open, sim_world, station, leaf or client)");
 }
 
 std::string to_string(DiscoveryRole role) {
@@ -163,6 +165,7 @@ std::string to_string(DiscoveryRole role) {
     case DiscoveryRole::kSimWorld: return "sim_world";
     case DiscoveryRole::kStation: return "station";
     case DiscoveryRole::kLeaf: return "leaf";
+    case DiscoveryRole::kClient: return "client";
   }
   return "?";
 }
@@ -284,11 +287,13 @@ bool open_discovery(const ParticipantOptions& options) {
   return options.role == DiscoveryRole::kOpen || !options.discovery_servers.empty();
 }
 
-// The discovery ports of the hubs (the simulator and the stations) at `address`.
+// The discovery ports at `address` of the hubs a role announces to: the
+// simulator's, and but for a client the stations'.
 void add_hub_peers(eprosima::fastrtps::rtps::BuiltinAttributes& builtin, const fdds::DomainParticipantQos& qos,
-                   const std::string& address, int domain) {
-  for (int id = kFirstStationParticipantId; id <= kSimWorldParticipantId; ++id)
-    builtin.initialPeersList.push_back(udp_locator(address, metatraffic_unicast_port(qos, domain, id)));
+                   const std::string& address, const ParticipantOptions& options) {
+  const int first = options.role == DiscoveryRole::kClient ? kSimWorldParticipantId : kFirstStationParticipantId;
+  for (int id = first; id <= kSimWorldParticipantId; ++id)
+    builtin.initialPeersList.push_back(udp_locator(address, metatraffic_unicast_port(qos, options.domain_id, id)));
 }
 
 // The UDP transport and where discovery looks: loopback only unless kLan,
@@ -305,7 +310,7 @@ void configure_udp(fdds::DomainParticipantQos& qos, UDPv4TransportDescriptor& ud
       udp.maxInitialPeersRange = kLoopbackPeerRange;
       builtin.initialPeersList.push_back(udp_locator("127.0.0.1"));
     } else {
-      add_hub_peers(builtin, qos, "127.0.0.1", options.domain_id);
+      add_hub_peers(builtin, qos, "127.0.0.1", options);
     }
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator("127.0.0.1"));
     qos.wire_protocol().default_unicast_locator_list.push_back(udp_locator("127.0.0.1"));
@@ -324,7 +329,7 @@ void configure_udp(fdds::DomainParticipantQos& qos, UDPv4TransportDescriptor& ud
     const std::string address = resolve_ipv4(peer);
     if (address.empty()) throw DdsError("peer '" + peer + "' is neither an IPv4 address nor a resolvable host name");
     if (open) builtin.initialPeersList.push_back(udp_locator(address));
-    else add_hub_peers(builtin, qos, address, options.domain_id);
+    else add_hub_peers(builtin, qos, address, options);
   }
   if (mode == Transport::kLan && !open) {
     // Simple discovery on the LAN without multicast reaching everyone. A
@@ -334,8 +339,8 @@ void configure_udp(fdds::DomainParticipantQos& qos, UDPv4TransportDescriptor& ud
     // by unicast. A hub keeps multicast, so hubs of several hosts meet.
     Locator_t group = udp_locator(kDiscoveryMulticastGroup);
     group.port = static_cast<std::uint32_t>(qos.wire_protocol().port.getMulticastPort(static_cast<std::uint32_t>(options.domain_id)));
-    if (options.role == DiscoveryRole::kLeaf) builtin.metatrafficUnicastLocatorList.push_back(udp_locator("0.0.0.0"));
-    const bool hub = options.role != DiscoveryRole::kLeaf;
+    const bool hub = options.role == DiscoveryRole::kSimWorld || options.role == DiscoveryRole::kStation;
+    if (!hub) builtin.metatrafficUnicastLocatorList.push_back(udp_locator("0.0.0.0"));
     if (hub ? !options.peers.empty() : options.peers.empty()) builtin.initialPeersList.push_back(group);
   }
 }

@@ -73,9 +73,10 @@ enum class DiscoveryRole {
               // and is found by everyone. DDS tools, tests, benches; any id.
   kSimWorld,  // the simulator: id kSimWorldParticipantId
   kStation,   // a recorder or dashboard: the first free id of kStationParticipantIds
-  kLeaf,      // an agent process or a one-shot client: an id 0..kLastLeafParticipantId, announces
-              // to the hubs' ids only (on 127.0.0.1, on each --peers host, or to the multicast
-              // group without listening to it)
+  kLeaf,      // an agent process: an id 0..kLastLeafParticipantId, announces to the hubs' ids
+              // only (on 127.0.0.1, on each --peers host, or to the multicast group without
+              // listening to it)
+  kClient,    // a mission injection or console: a leaf that announces to sim_world's id alone
 };
 // Fixed ids, the top of the per-host range (id 120 would be the next domain's
 // multicast port): auto-numbered participants of other programs start at 0
@@ -84,7 +85,7 @@ constexpr int kSimWorldParticipantId = 119;
 constexpr int kFirstStationParticipantId = 115;  // 115..118: up to four recorders / dashboards per host
 constexpr int kLastStationParticipantId = 118;
 constexpr int kLastLeafParticipantId = 114;      // leaves: 0..114, at most 115 per host and domain
-DiscoveryRole parse_discovery_role(const std::string& text);  // "open" | "sim_world" | "station" | "leaf"
+DiscoveryRole parse_discovery_role(const std::string& text);  // "open" | "sim_world" | "station" | "leaf" | "client"
 std::string to_string(DiscoveryRole role);
 
 struct ParticipantOptions {

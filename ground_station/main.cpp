@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
     // The recorder and the dashboard read every agent's status: hubs. The
     // console and one-shot injections need only sim_world.
     dds.role = record.app->parsed() || serve.app->parsed() ? swarm::dds::DiscoveryRole::kStation
-                                                           : swarm::dds::DiscoveryRole::kLeaf;
+                                                           : swarm::dds::DiscoveryRole::kClient;
     if (record.app->parsed()) return run_record(record, dds);
     if (console->parsed()) return run_console(dds, wait_s);
     if (serve.app->parsed()) return run_serve(serve, dds);
