@@ -32,6 +32,8 @@ swarm_process_test(test_run_records SOURCES test_run_records.cpp DEPS swarm::sce
 swarm_process_test(test_bad_input SOURCES test_bad_input.cpp DEPS mission_client swarm::process swarm::scenario)
 swarm_process_test(test_plot_run SOURCES test_plot_run.cpp)
 swarm_process_test(test_realtime_options SOURCES test_realtime_options.cpp DEPS swarm::process)
+# Discovery follows the star: agents never discover each other (domains 87, 89).
+swarm_process_test(test_discovery SOURCES test_discovery.cpp)
 
 # --- robustness (kill / restart, faults, hostile samples, fuzzing) ---
 swarm_functional_test(test_hostile_samples SOURCES test_hostile_samples.cpp DEPS swarm::dds swarm::msgs)
