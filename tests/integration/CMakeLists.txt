@@ -34,6 +34,15 @@ swarm_process_test(test_plot_run SOURCES test_plot_run.cpp)
 swarm_process_test(test_realtime_options SOURCES test_realtime_options.cpp DEPS swarm::process)
 # Discovery follows the star: agents never discover each other (domains 87, 89).
 swarm_process_test(test_discovery SOURCES test_discovery.cpp)
+# One agent process per vehicle at swarm size: 100 processes in lockstep, 30
+# in realtime (domains 91, 94). Labels multiprocess and scale; alone on the
+# machine (RUN_SERIAL): it starts 101 processes on 2 cores.
+add_executable(test_process_scale test_process_scale.cpp)
+target_link_libraries(test_process_scale PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main swarm::warnings)
+target_compile_definitions(test_process_scale PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SWARM_BUILD_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(test_process_scale sim_world agent ground_station)
+gtest_discover_tests(test_process_scale PROPERTIES LABELS "multiprocess;scale" TIMEOUT 300 RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
+add_dependencies(tier_multiprocess test_process_scale)
 
 # --- robustness (kill / restart, faults, hostile samples, fuzzing) ---
 swarm_functional_test(test_hostile_samples SOURCES test_hostile_samples.cpp DEPS swarm::dds swarm::msgs)
