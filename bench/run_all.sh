@@ -252,7 +252,12 @@ run_swarm_once() {
   fi
   local b0 j0; read -r b0 j0 < <(cpu_jiffies)
   t0=$(now)
-  "$ROOT/deploy/run_swarm.sh" "$SCEN/$name.yaml" --clock "$clock" --duration "$duration" --domain "$domain" \
+  # RUN_LIMIT_S (the scale section): Ctrl-C the launch after that many wall
+  # seconds (it stops its processes and keeps what they wrote), so that a build
+  # whose swarm cannot start or crawls ends with its figures instead of hours later.
+  local limit=()
+  [ -n "${RUN_LIMIT_S:-}" ] && limit=(timeout -s INT "$RUN_LIMIT_S")
+  "${limit[@]}" "$ROOT/deploy/run_swarm.sh" "$SCEN/$name.yaml" --clock "$clock" --duration "$duration" --domain "$domain" \
     --agents-per-process "$per" --run-dir "$dir" --build-dir "$build" --quiet "${extra[@]}" > "$WORK/$section/$label.out" 2>&1 &
   local rs=$!
   track $rs
@@ -528,9 +533,9 @@ if want scale; then
   for r in $(seq "$REPEATS"); do
     for item in "${SCB[@]}"; do
       sl="${item%%=*}"; sb="${item#*=}"
-      run_swarm_once scale grid_30 lockstep "${DS[0]}" 130 1 "${sl}__grid_30_p1_r$r" "$sb"
-      run_swarm_once scale grid_100 lockstep "${DS[1]}" 131 1 "${sl}__grid_100_p1_r$r" "$sb"
-      SCEN="$SCALE_SCEN" run_swarm_once scale grid_256 lockstep "${DS[2]}" 132 25 "${sl}__grid_256_p25_r$r" "$sb"
+      RUN_LIMIT_S=90 run_swarm_once scale grid_30 lockstep "${DS[0]}" 130 1 "${sl}__grid_30_p1_r$r" "$sb"
+      RUN_LIMIT_S=90 run_swarm_once scale grid_100 lockstep "${DS[1]}" 131 1 "${sl}__grid_100_p1_r$r" "$sb"
+      SCEN="$SCALE_SCEN" RUN_LIMIT_S=90 run_swarm_once scale grid_256 lockstep "${DS[2]}" 132 25 "${sl}__grid_256_p25_r$r" "$sb"
       RT_BIN="$sb" launch_realtime grid_30 1 "${DS[3]}" 133 "${sl}__rt_grid_30_p1_r$r" 1 "" scale_realtime
       RT_BIN="$sb" launch_realtime grid_100 1 "${DS[3]}" 130 "${sl}__rt_grid_100_p1_r$r" 1 "" scale_realtime
     done
