@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The command line of every script in deploy/ and bench/ (found by name, so a
-# new script is covered without editing this file; deploy/lib.sh and
-# deploy/netns_lib.sh are sourced, not run):
+# new script is covered without editing this file; deploy/lib.sh,
+# deploy/netns_lib.sh and deploy/container/swarm_engines.sh are sourced, not run):
 #   --help            exit 0, its usage on stdout (naming the script), and
 #                     nothing started or built: every program a script could
 #                     start (cmake, ctest, docker, apt-get, npm, node, gnuplot,
@@ -60,7 +60,7 @@ run() {  # SCRIPT ARGS... -> rc, out, err
 }
 
 cd "$SRC"
-mapfile -t SCRIPTS < <(find deploy bench -type f \( -name '*.sh' -o -name '*.py' \) ! -name lib.sh ! -name netns_lib.sh | sort)
+mapfile -t SCRIPTS < <(find deploy bench -type f \( -name '*.sh' -o -name '*.py' \) ! -name lib.sh ! -name netns_lib.sh ! -name swarm_engines.sh | sort)
 [ ${#SCRIPTS[@]} -ge 20 ] || fail "found only ${#SCRIPTS[@]} scripts under deploy/ and bench/"
 checked_options=0
 for script in "${SCRIPTS[@]}"; do
