@@ -45,7 +45,8 @@ void NeighbourFaults::receive(double now_s, std::uint64_t view_tick, const std::
 std::uint32_t NeighbourFaults::act_on(double now_s, std::vector<NeighbourEntry>& out) {
   out.clear();
   std::uint32_t stale = 0;
-  for (auto& [id, sender] : senders_) {
+  for (auto& entry : senders_) {
+    Sender& sender = entry.second;  // a plain reference: C++17 lambdas cannot capture structured bindings
     // Delivered by now: newest wins, an older one arriving late is discarded.
     for (const Pending& p : sender.in_flight)
       if (p.usable_s <= now_s + kTimeEpsilon_s && (!sender.has_held || p.entry.state_tick > sender.held.state_tick)) {
