@@ -152,7 +152,7 @@ missing_now() {
   local i
   for i in "${!NAMES[@]}"; do
     case "${NAMES[$i]}" in
-      agent*) grep -q "first swarm state" "${LOGS[$i]}" || what+=("states for ${NAMES[$i]} from sim_world on host $SIM_HOST");;
+      agent*) grep -q "first view from the simulator" "${LOGS[$i]}" || what+=("views for ${NAMES[$i]} from sim_world on host $SIM_HOST");;
       ground_station) [ "$({ wc -l < "$RUN_DIR/run/states.csv"; } 2>/dev/null || echo 0)" -gt 1 ] || what+=("states for the recorder from sim_world on host $SIM_HOST");;
     esac
   done
