@@ -20,8 +20,11 @@ function idlTopics(idlFile) {
     if (!m) throw new Error(`${idlFile}: no ${name}`);
     return `/${m[1]}`;
   };
+  // Commands: one topic per vehicle (kTopicVehiclePrefix + id + kTopicCommandSuffix).
+  const prefix = topic("kTopicVehiclePrefix"), suffix = topic("kTopicCommandSuffix").slice(1);
   return {
-    state: topic("kTopicSwarmState"), command: topic("kTopicCommand"), status: topic("kTopicAgentStatus"),
+    state: topic("kTopicSwarmState"), command: (id) => `${prefix}${id}${suffix}`,
+    isCommand: (t) => t.startsWith(prefix) && t.endsWith(suffix), status: topic("kTopicAgentStatus"),
     event: topic("kTopicWorldEvent"), goal: topic("kTopicGoal"), obstacles: topic("kTopicObstacles"),
     formation: topic("kTopicFormation"),
     errors: "/swarm/formation_errors",  // errors.csv: the recorder's, no DDS topic
@@ -105,7 +108,7 @@ function buildMessages(runDir, clock) {
         mode: MODES[s.mode] === undefined ? 0 : MODES[s.mode],
       });
     }
-    add(TOPICS.state, t, { tick: tick++, sim_time: t, lockstep: clock === "lockstep", ...current, vehicles, views: [] });
+    add(TOPICS.state, t, { tick: tick++, sim_time: t, lockstep: clock === "lockstep", ...current, vehicles });
   }
 
   // status.csv: each status also carries the command that cycle sent.
@@ -117,7 +120,7 @@ function buildMessages(runDir, clock) {
       loop_period: num(s.loop_period), overruns: int(s.overruns), state_age: num(s.state_age),
       neighbours_lost: int(s.neighbours_lost), failsafe_hold: s.failsafe_hold === "1",
     });
-    add(TOPICS.command, t, { vehicle_id: id, ...inputs });
+    add(TOPICS.command(id), t, { vehicle_id: id, ...inputs });
   }
 
   for (const e of readCsv(path.join(runDir, "events.csv"))) {
@@ -136,9 +139,11 @@ function buildMessages(runDir, clock) {
 }
 
 const SCHEMAS = {
-  [TOPICS.state]: "SwarmState", [TOPICS.command]: "ControlCommand", [TOPICS.status]: "AgentStatus",
+  [TOPICS.state]: "SwarmState", [TOPICS.status]: "AgentStatus",
   [TOPICS.event]: "WorldEvent", [TOPICS.goal]: "Goal", [TOPICS.obstacles]: "ObstacleSet", [TOPICS.formation]: "Formation",
 };
+// The per-vehicle command topics of the run, added as they appear.
+const schemaOf = (topic) => SCHEMAS[topic] || (TOPICS.isCommand(topic) ? "ControlCommand" : undefined);
 
 async function main() {
   const [runDir, outFile, msgDir] = process.argv.slice(2);
@@ -157,10 +162,12 @@ async function main() {
   };
   const writer = new McapWriter({ writable, chunkSize: 4 * 1024 * 1024 });
   await writer.start({ profile: "ros2", library: "quadswarm deploy/export_mcap.sh" });
-  const channels = {};
-  for (const [topic, type] of Object.entries(SCHEMAS)) {
-    const schemaId = await writer.registerSchema(pkg.schema(type));
-    channels[topic] = await writer.registerChannel({ schemaId, topic, messageEncoding: "cdr", metadata: new Map() });
+  const channels = {}, schemaIds = {};
+  const commandTopics = [...new Set(messages.map((m) => m.topic).filter((t) => !SCHEMAS[t] && t !== TOPICS.errors))].sort();
+  for (const topic of [...Object.keys(SCHEMAS), ...commandTopics]) {
+    const type = schemaOf(topic);
+    if (schemaIds[type] === undefined) schemaIds[type] = await writer.registerSchema(pkg.schema(type));
+    channels[topic] = await writer.registerChannel({ schemaId: schemaIds[type], topic, messageEncoding: "cdr", metadata: new Map() });
   }
   const errorsSchema = await writer.registerSchema({
     name: "quadswarm.FormationErrors", encoding: "jsonschema",
@@ -172,7 +179,7 @@ async function main() {
 
   const sequence = {};
   for (const m of messages) {
-    const data = m.topic === TOPICS.errors ? new TextEncoder().encode(JSON.stringify(m.value)) : pkg.encode(SCHEMAS[m.topic], m.value);
+    const data = m.topic === TOPICS.errors ? new TextEncoder().encode(JSON.stringify(m.value)) : pkg.encode(schemaOf(m.topic), m.value);
     sequence[m.topic] = (sequence[m.topic] || 0) + 1;
     const time = ns(m.t);
     await writer.addMessage({ channelId: channels[m.topic], sequence: sequence[m.topic], logTime: time, publishTime: time, data });

@@ -95,7 +95,13 @@ async function main() {
   // in arrival order (agents answer in any order), the messages in time
   // order: matched by time and vehicle.
   const status = csv("status.csv");
-  const statuses = topic("/swarm/agent_status", status.length), commands = topic("/swarm/command", status.length);
+  // Commands: one topic per vehicle (/swarm/vehicle_<id>/command), as on the wire.
+  const commandTopics = Object.keys(byTopic).filter((t) => /^\/swarm\/vehicle_\d+\/command$/.test(t));
+  const commands = commandTopics.flatMap((t) => byTopic[t].map((x) => ({ ...x, topic: t })));
+  expect(commands.length === status.length, `commands: ${commands.length} messages on ${commandTopics.length} topics, status.csv gives ${status.length}`);
+  for (const x of commands)
+    expect(x.topic === `/swarm/vehicle_${x.value.vehicle_id}/command`, `${x.topic}: a command of vehicle ${x.value.vehicle_id}`);
+  const statuses = topic("/swarm/agent_status", status.length);
   const byKey = (list, id) => {
     const m = new Map();
     for (const x of list) {
